@@ -425,6 +425,24 @@ void model3d_point_motion(const double *q, const double *v, int b, const double 
     }
 }
 
+void model3d_point_velocity(const double *q, const double *v, int b, const double rr[3],
+                            struct model3d_point *p)
+{
+    int idx[MODEL3D_DOF_PER_BODY], spin;
+    (void)q;
+    for (int i = 0; i < 3; i++) {
+        p->rr[i] = rr[i];
+        p->u[i] = p->ud[i] = 0;
+    }
+    if (b < 0)
+        return;
+    body_dofs(b, idx, &spin);
+    double w[3] = {dof(v, idx[MODEL3D_ROLL]), dof(v, idx[MODEL3D_PITCH]), dof(v, idx[MODEL3D_YAW])};
+    p->ud[0] = w[1] * rr[2] - w[2] * rr[1];
+    p->ud[1] = dof(v, idx[MODEL3D_Y]) + w[2] * rr[0] - w[0] * rr[2];
+    p->ud[2] = dof(v, idx[MODEL3D_Z]) + w[0] * rr[1] - w[1] * rr[0];
+}
+
 void model3d_add_force(double *f, int b, const double rr[3], const double F[3])
 {
     if (b < 0)

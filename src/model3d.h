@@ -59,8 +59,10 @@
  * N = (delta/G)^{3/2} with Zhai's G and Hunt & Crossley's damping (N times 1 + alpha
  * d(delta)/dt: the losses of a steel impact, restitution e = 1 - 2 alpha v / 3, so that
  * the wheelset's 197 Hz bounce on the rigid track, otherwise damped only by the primary
- * (zeta 0.003), does not ring for seconds); the normal force along the table's contact
- * angle at the tape-circle point; creep forces from Kalker's linear theory (f11, f22,
+ * (zeta 0.003), does not ring for seconds); the wheel over its rail in the rolled rail's
+ * frame with the relative roll, the normal force -N grad(delta) (at the contact point to
+ * first order, conservative) and the tangential forces at the contact point, as
+ * model2d_contact.c; creep forces from Kalker's linear theory (f11, f22,
  * f23 from the Hertz ellipse at a reference load, scaled by (N/N_ref)^{2/3} and N/N_ref)
  * with Shen-Hedrick-Elkins saturation at mu N; the rolling-radius difference enters
  * through the longitudinal creepage and the contact-angle (gravitational) stiffness
@@ -75,9 +77,8 @@
  * run; above the band the bristles stay at zero. The irregularity is faded in
  * (smoothstep) over the first irr_ramp_m of track so that the run starts from the
  * smooth-track equilibrium.
- * Left out: the spin moment (f33) and the longitudinal DOF; the contact tables' relative
- * roll (the table is looked up at dphi = 0; dphi is reported per wheel) and the forces at
- * the contact point rather than the tape circle; the finite-element rail (above).
+ * Left out: the spin moment (f33) and the longitudinal DOF; the finite-element rail
+ * (above).
  * Equations: M dv/dt = f(t, q, v) with M diagonal, f including gravity and the base
  * excitation -m a_g(t) on every lateral DOF; root functions (model3d_events) at every
  * zone's contact and bump-stop impact, where solver_3d.c restarts CVODE. The struct is
@@ -194,6 +195,9 @@ struct model3d_point {
 };
 void model3d_point_motion(const double *q, const double *v, int b, const double r[3],
                           struct model3d_point *p);
+/* The velocity of the material point of body b at the rotated lever arm rr (u left 0). */
+void model3d_point_velocity(const double *q, const double *v, int b, const double rr[3],
+                            struct model3d_point *p);
 /* Force F (track axes) at the rotated lever arm rr of body b: generalised forces y, z
  * and the moments rr x F on the body's rotational DOF; a moment M alone. */
 void model3d_add_force(double *f, int b, const double rr[3], const double F[3]);

@@ -84,18 +84,16 @@ static void bristle_force(const struct model3d *m, double n, const double slip[2
  * constant (as model2d_contact.c), so the zone closes again unstrained. */
 #define BRISTLE_OPEN_RELAX_S 1e-3
 
-/* Wheel 2 j + side of wheelset j. Pair frame of contact.h: s toward the field side, +y
- * for the left wheel (sigma = +1), -y for the right (sigma = -1). The relative motion
- * is that of the tape-circle point (0, sigma b0, -r0) from the wheelset's centre over
- * the head top of the rail section (rail_head_m above its centroid), both rotated with
- * their bodies; the irregularity moves the rail's head as a prescribed offset. Each
- * zone's forces act at its contact point (contact.h's x_m, z_m from those two points,
- * in track axes), so the wheelset and the rail get the moments of the forces there;
- * the relative roll does not enter the geometry (model2d_contact.c says why), and the
- * slip velocities are those of the reference points. */
+/* Wheel 2 j + side of wheelset j, as model2d_contact.c: the wheel over its rail in the
+ * pair frame of contact.h carried by the rolled rail (s toward the field side: +y for
+ * the left wheel, sigma = +1, -y for the right; z up; both turned by the rail's roll
+ * phi_r). With D = P_w - P_r the wheel's tape-circle point (0, sigma b0, -r0 from the
+ * wheelset's centre, rotated with it) from the rail profile origin (the head top of the
+ * rail section, moved by the irregularity), track axes y, z, and D' = R(-phi_r) D:
+ * ds = sigma D'_y - offset, dz = D'_z, dphi = sigma (phi_w - phi_r). */
 struct wheel_kin {
     int body, rail;
-    double sigma, ds, dz, dphi, vy_rel, vz_rel;
+    double sigma, ds, dz, dphi, c, s, dp[2], d[2], dsdt, dzdt, dphidt;
     struct model3d_point pw, pr;
 };
 
@@ -105,35 +103,61 @@ static void wheel_kinematics(const struct model3d *m, double t, int wheel, const
     k->body = MODEL3D_WHEELSET_0 + wheel / 2;
     k->rail = MODEL3D_RAIL_BODY(wheel);
     k->sigma = wheel % 2 == 0 ? 1.0 : -1.0;
-    double sigma = k->sigma;
+    double sigma = k->sigma, off = m->table.offset_m;
     double r[3] = {0, sigma * m->contact_semi_spacing_m, -m->wheel_radius_m};
     double rh[3] = {0, 0, m->rail_head_m};
     model3d_point_motion(q, v, k->body, r, &k->pw);
     model3d_point_motion(q, v, k->rail, rh, &k->pr);
-    double x = m->x0_m + m->speed_m_s * t + m->x_body_m[k->body], y_rail = 0, z_rail = 0;
+    double x = m->x0_m + m->speed_m_s * t + m->x_body_m[k->body], y_irr = 0, z_irr = 0;
     double fade = ramp(x, m->irr_ramp_m);
     if (m->irr && fade > 0) {
-        y_rail = fade * (irregularity_at(m->irr, IRREGULARITY_ALIGNMENT, x) +
-                         0.5 * sigma * irregularity_at(m->irr, IRREGULARITY_GAUGE, x));
-        z_rail = fade * (irregularity_at(m->irr, IRREGULARITY_VERTICAL, x) +
-                         0.5 * sigma * irregularity_at(m->irr, IRREGULARITY_CROSS_LEVEL, x));
+        y_irr = fade * (irregularity_at(m->irr, IRREGULARITY_ALIGNMENT, x) +
+                        0.5 * sigma * irregularity_at(m->irr, IRREGULARITY_GAUGE, x));
+        z_irr = fade * (irregularity_at(m->irr, IRREGULARITY_VERTICAL, x) +
+                        0.5 * sigma * irregularity_at(m->irr, IRREGULARITY_CROSS_LEVEL, x));
     }
-    y_rail += k->pr.u[1];
-    z_rail += k->pr.u[2];
-    k->ds = sigma * (k->pw.u[1] - y_rail);
-    k->dz = k->pw.u[2] - z_rail;
-    k->dphi = sigma * (q[MODEL3D_DOF_PER_BODY * k->body + MODEL3D_ROLL] - q[MODEL3D_RAIL_DOF(wheel, 2)]);
-    /* slip velocities relative to the rail's material (its head's rates) */
-    k->vy_rel = k->pw.ud[1] - k->pr.ud[1];
-    k->vz_rel = k->pw.ud[2] - k->pr.ud[2];
+    double phr = q[MODEL3D_RAIL_DOF(wheel, 2)], wr = v[MODEL3D_RAIL_DOF(wheel, 2)];
+    k->c = cos(phr);
+    k->s = sin(phr);
+    k->d[0] = sigma * off + k->pw.u[1] - (k->pr.u[1] + y_irr);
+    k->d[1] = k->pw.u[2] - (k->pr.u[2] + z_irr);
+    k->dp[0] = k->c * k->d[0] + k->s * k->d[1];
+    k->dp[1] = -k->s * k->d[0] + k->c * k->d[1];
+    k->ds = sigma * k->dp[0] - off;
+    k->dz = k->dp[1];
+    k->dphi = sigma * (q[MODEL3D_DOF_PER_BODY * k->body + MODEL3D_ROLL] - phr);
+    /* rates: dD'/dt = R(-phi_r) dD/dt + phi_r' (D'_z, -D'_y) (the irregularity's rate
+     * at speed is left out of the damping term only) */
+    double vd[2] = {k->pw.ud[1] - k->pr.ud[1], k->pw.ud[2] - k->pr.ud[2]};
+    k->dsdt = sigma * (k->c * vd[0] + k->s * vd[1] + wr * k->dp[1]);
+    k->dzdt = -k->s * vd[0] + k->c * vd[1] - wr * k->dp[0];
+    k->dphidt = sigma * (v[MODEL3D_DOF_PER_BODY * k->body + MODEL3D_ROLL] - wr);
 }
 
-/* Normal penetration of each zone (contact.h: delta = -(gap0 - gap_ref + dz) cos a). */
-static double zone_delta(const struct model3d *m, const struct contact_point *c, double dz,
-                         double *gap)
+/* A pair-frame vector (s, z) in track axes (y, z): mirrored by sigma, turned by the
+ * rail's roll. */
+static void to_track(const struct wheel_kin *k, double s, double z, double out[2])
+{
+    double y = k->sigma * s;
+    out[0] = k->c * y - k->s * z;
+    out[1] = k->s * y + k->c * z;
+}
+
+static int point_exists(const struct contact_point *c)
+{
+    return c->gap0_m < 0.5 * CONTACT_NO_POINT_GAP_M;
+}
+
+/* Penetration of a point, delta = -(gap0 - gap_ref + dz) C(ds, dphi), C the table's C1
+ * cosine; *gap the vertical gap; dd[3] its derivatives in (ds, dz, dphi). */
+static double point_delta(const struct model3d *m, const struct contact_point *c, double dz,
+                          double *gap, double dd[3])
 {
     *gap = c->gap0_m - m->gap_ref_m + dz;
-    return -*gap * cos(c->angle_rad);
+    dd[0] = -c->dgap0_dds * c->cos_angle - *gap * c->dcos_dds;
+    dd[1] = -c->cos_angle;
+    dd[2] = -c->dgap0_ddphi * c->cos_angle - *gap * c->dcos_ddphi;
+    return -*gap * c->cos_angle;
 }
 
 void model3d_contact_events(const struct model3d *m, double t, int wheel, const double *q,
@@ -141,13 +165,22 @@ void model3d_contact_events(const struct model3d *m, double t, int wheel, const 
 {
     struct wheel_kin k;
     struct contact_geometry geo;
-    double gap;
+    double gap, dd[3];
     wheel_kinematics(m, t, wheel, q, v, &k);
-    contact_table_lookup(&m->table, k.ds, 0.0, &geo);
-    g[0] = zone_delta(m, &geo.tread, k.dz, &gap);
-    g[1] = zone_delta(m, &geo.flange, k.dz, &gap);
+    contact_table_lookup(&m->table, k.ds, k.dphi, &geo);
+    g[0] = point_exists(&geo.tread) ? point_delta(m, &geo.tread, k.dz, &gap, dd) : -1.0;
+    g[1] = point_exists(&geo.flange) ? point_delta(m, &geo.flange, k.dz, &gap, dd) : -1.0;
 }
 
+/* Contact forces of the wheel, per point (tread and flange labels of the table, each
+ * with its bristles): the normal force as the generalised forces -N grad(delta) of the
+ * Hertz potential through the exact kinematics above (as model2d_contact.c: (F_s, F_z)
+ * at the tape-circle point and the rail origin, M = -N d delta/d dphi turning the
+ * wheelset by +sigma M and the rail by -sigma M, and the rail frame's turn adding
+ * sigma F_s D'_z - F_z D'_y to the rail's roll: to first order N (sin a, cos a) at the
+ * contact point), times Hunt & Crossley's 1 + alpha d(delta)/dt; the tangential forces
+ * (bristles or creep, longitudinal and along the point's tangent) at the contact point
+ * on each body. */
 int model3d_contact_force(const struct model3d *m, double t, int wheel, const double *q,
                           const double *v, const double *z, double *f, double *zdot,
                           struct model3d_wheel *o)
@@ -155,43 +188,60 @@ int model3d_contact_force(const struct model3d *m, double t, int wheel, const do
     struct wheel_kin k;
     wheel_kinematics(m, t, wheel, q, v, &k);
     int body = k.body, rail = k.rail;
-    double sigma = k.sigma, b0 = m->contact_semi_spacing_m, ds = k.ds, dz = k.dz;
-    double vy_rel = k.vy_rel, vz_rel = k.vz_rel;
+    double sigma = k.sigma, b0 = m->contact_semi_spacing_m;
     struct contact_geometry g;
-    int clamped = contact_table_lookup(&m->table, ds, 0.0, &g) != 0;
+    int clamped = contact_table_lookup(&m->table, k.ds, k.dphi, &g) != 0;
     const double *w = v + MODEL3D_DOF_PER_BODY * body;
-    double V = m->speed_m_s, F[3] = {0, 0, 0}, min_gap = INFINITY, cx = 0, ct = 0;
+    double V = m->speed_m_s, min_gap = INFINITY, cx = 0, ct = 0, fs = 0, fzn = 0, mr = 0;
+    double tw[3] = {0, 0, 0};
     double s_creep = model3d_creep_weight(m);
     int open = 0, sliding = 0;
     for (int zone = 0; zone < MODEL3D_ZONES; zone++) {
         const struct contact_point *c = zone == 0 ? &g.tread : &g.flange;
-        double ca = cos(c->angle_rad), sa = sin(c->angle_rad), gap;
-        double delta = zone_delta(m, c, dz, &gap);
-        /* Hertz with Hunt & Crossley's damping: N = (delta / G)^{3/2} (1 + alpha
-         * d(delta)/dt), never pulling (model3d.h) */
-        double rate_n = -(c->dgap0_dds * sigma * vy_rel + vz_rel) * ca;
-        double n = contact_hertz_force(delta, m->hertz_G, NULL) *
-                   fmax(0.0, 1.0 + m->contact_damping_s_per_m * rate_n);
-        /* normal force on the wheel: toward the track centre and up (contact.h) */
-        double fy = -sigma * n * sa, fz = n * ca, ft2[2] = {0, 0}, rate[2] = {0, 0};
         const double *zb = z + 2 * zone;
+        double gap = CONTACT_NO_POINT_GAP_M, dd[3] = {0, 0, 0}, delta = -1.0, n = 0;
+        if (point_exists(c)) {
+            delta = point_delta(m, c, k.dz, &gap, dd);
+            double rate_n = dd[0] * k.dsdt + dd[1] * k.dzdt + dd[2] * k.dphidt;
+            n = contact_hertz_force(delta, m->hertz_G, NULL) *
+                fmax(0.0, 1.0 + m->contact_damping_s_per_m * rate_n);
+        }
+        fs -= n * dd[0];
+        fzn -= n * dd[1];
+        mr -= n * dd[2];
+        double ft2[2] = {0, 0}, rate[2] = {0, 0};
         if (m->creep && n > 0) {
-            /* slip of the wheel's material at the contact over the rail (Kalker's
-             * creepages times V): longitudinal, lateral along the contact tangent, and
-             * the spin about the wheel's normal (0, -sigma sin a, cos a) */
+            /* the contact point: from the wheel's tape circle lw, from the rail origin
+             * D + lw; the tangent along the point's angle in the rolled rail's frame */
+            double lw[2], tg[2];
+            to_track(&k, c->x_m - m->table.offset_m - k.ds, c->z_m + c->gap0_m, lw);
+            to_track(&k, cos(c->angle_rad), sin(c->angle_rad), tg);
+            double rwc[3] = {k.pw.rr[0], k.pw.rr[1] + lw[0], k.pw.rr[2] + lw[1]};
+            double rrc[3] = {k.pr.rr[0], k.pr.rr[1] + k.d[0] + lw[0], k.pr.rr[2] + k.d[1] + lw[1]};
+            struct model3d_point cw, cr;
+            model3d_point_velocity(q, v, body, rwc, &cw);
+            model3d_point_velocity(q, v, rail, rrc, &cr);
             double rr = c->radius_m > 0 ? c->radius_m : m->radius_ref_m;
             double omega = V / m->radius_ref_m + w[MODEL3D_PITCH];
-            double vy = vy_rel - V * q[MODEL3D_DOF_PER_BODY * body + MODEL3D_YAW];
-            double slip[2] = {V - omega * rr - sigma * b0 * w[MODEL3D_YAW], vy * ca + sigma * vz_rel * sa};
+            double vy = cw.ud[1] - cr.ud[1] - V * q[MODEL3D_DOF_PER_BODY * body + MODEL3D_YAW];
+            double vz = cw.ud[2] - cr.ud[2];
+            double slip[2] = {V - omega * rr - sigma * b0 * w[MODEL3D_YAW], tg[0] * vy + tg[1] * vz};
             double fc[2] = {0, 0}, fb[2] = {0, 0};
             if (s_creep > 0) {
-                double xi[3] = {slip[0] / V, slip[1] / V, (w[MODEL3D_YAW] * ca - sigma * omega * sa) / V};
+                double xi[3] = {slip[0] / V, slip[1] / V,
+                                (sigma * w[MODEL3D_YAW] * cos(c->angle_rad) - omega * sin(c->angle_rad)) / V};
                 creep_force(m, n, xi, fc);
             }
             if (s_creep < 1)
                 bristle_force(m, n, slip, zb, fb, rate, &sliding);
             for (int d = 0; d < 2; d++)
                 ft2[d] = (1 - s_creep) * fb[d] + s_creep * fc[d];
+            double Fw[3] = {ft2[0], ft2[1] * tg[0], ft2[1] * tg[1]};
+            double Fr[3] = {-Fw[0], -Fw[1], -Fw[2]};
+            model3d_add_force(f, body, cw.rr, Fw);
+            model3d_add_force(f, rail, cr.rr, Fr);
+            for (int i = 0; i < 3; i++)
+                tw[i] += Fw[i];
         } else if (m->creep) {
             rate[0] = -zb[0] / BRISTLE_OPEN_RELAX_S;
             rate[1] = -zb[1] / BRISTLE_OPEN_RELAX_S;
@@ -199,20 +249,6 @@ int model3d_contact_force(const struct model3d *m, double t, int wheel, const do
         if (zdot) {
             zdot[2 * zone] = rate[0];
             zdot[2 * zone + 1] = rate[1];
-        }
-        /* the lateral tangential force lies in the contact plane: tangent (0, cos a, sigma sin a) */
-        double Fz[3] = {ft2[0], fy + ft2[1] * ca, fz + sigma * ft2[1] * sa};
-        for (int d = 0; d < 3; d++)
-            F[d] += Fz[d];
-        if (Fz[0] != 0 || Fz[1] != 0 || Fz[2] != 0) {
-            /* at the contact point (contact.h's x_m, z_m): on the wheel from its tape
-             * circle, on the rail from its head's top */
-            double lw[3] = {k.pw.rr[0], k.pw.rr[1] + sigma * (c->x_m - m->table.offset_m - ds),
-                            k.pw.rr[2] + c->z_m + c->gap0_m};
-            double lr[3] = {k.pr.rr[0], k.pr.rr[1] + sigma * c->x_m, k.pr.rr[2] + c->z_m};
-            double Gz[3] = {-Fz[0], -Fz[1], -Fz[2]};
-            model3d_add_force(f, body, lw, Fz);
-            model3d_add_force(f, rail, lr, Gz);   /* zeroed on the rigid track */
         }
         cx += ft2[0];
         ct += ft2[1];
@@ -225,13 +261,20 @@ int model3d_contact_force(const struct model3d *m, double t, int wheel, const do
             o->delta_m[zone] = delta;
         }
     }
+    double fd[2];
+    to_track(&k, fs, fzn, fd);
+    double F[3] = {0, fd[0], fd[1]}, G[3] = {0, -fd[0], -fd[1]};
+    model3d_add_force(f, body, k.pw.rr, F);
+    model3d_add_force(f, rail, k.pr.rr, G);   /* zeroed on the rigid track */
+    f[MODEL3D_DOF_PER_BODY * body + MODEL3D_ROLL] += sigma * mr;
+    f[MODEL3D_RAIL_DOF(wheel, 2)] += -sigma * mr + sigma * fs * k.dp[1] - fzn * k.dp[0];
     if (o) {
-        o->ds_m = ds;
-        o->dz_m = dz;
+        o->ds_m = k.ds;
+        o->dz_m = k.dz;
         o->dphi_rad = k.dphi;
-        o->vs_m_s = sigma * vy_rel;
-        o->q_n = -sigma * F[1];
-        o->p_n = F[2];
+        o->vs_m_s = k.dsdt;
+        o->q_n = -sigma * (fd[0] + tw[1]);
+        o->p_n = fd[1] + tw[2];
         o->creep_x_n = cx;
         o->creep_t_n = ct;
         o->lifted = open == MODEL3D_ZONES;
@@ -239,7 +282,7 @@ int model3d_contact_force(const struct model3d *m, double t, int wheel, const do
         o->flange = o->delta_m[1] > 0;
         o->sliding = sliding;
         o->clamped = clamped;
-        o->derailed = derailment_reached(&m->derail, ds, dz);
+        o->derailed = derailment_reached(&m->derail, k.ds, k.dz);
     }
     return clamped;
 }

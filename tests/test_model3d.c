@@ -25,6 +25,27 @@ static int load(struct model3d *m, struct kvfile *kv, const struct model3d_optio
     return kvfile_read(kv, "models/crh-3d.params") < 0 ? -1 : model3d_init(m, kv, opt);
 }
 
+/* Q' / P' of the left wheel in the frame of its rolled rail (the table's frame; the
+ * rail rolls at rest on the lumped track, 0 on the rigid one): the force (Q, -P) turned
+ * back by the rail's roll into *qr, *pr; returns the hand value. The normal force is
+ * -N grad(delta) with delta = -gap C(ds, dphi) (model3d_contact.c), so Q'_N / (N C) =
+ * -d gap0/d ds + delta C' / C^2 (-d gap0/d ds = tan(a) by the envelope theorem; the
+ * second term counts where S1002 on 60E1 rests, between the crown and the gauge
+ * shoulder); a tangential force ft along the contact tangent (cos a, sin a) toward the
+ * field side subtracts ft cos a: Q'/P' = (N C (-gap0' + delta C'/C^2) - ft cos a) / P'. */
+static double rail_frame_qp(const struct model3d *m, const double *y, const struct model3d_wheel *w,
+                            double ft, double *qr, double *pr)
+{
+    double phr = y[MODEL3D_RAIL_DOF(0, 2)], cr = cos(phr), sr = sin(phr);
+    *qr = cr * w->q_n - sr * w->p_n;
+    *pr = sr * w->q_n + cr * w->p_n;
+    struct contact_geometry g;
+    contact_table_lookup(&m->table, w->ds_m, w->dphi_rad, &g);
+    const struct contact_point *c = &g.tread;
+    double cn = c->cos_angle, slope = -c->dgap0_dds + w->delta_m[0] * c->dcos_dds / (cn * cn);
+    return (w->normal_n[0] * cn * slope - ft * cos(c->angle_rad)) / *pr;
+}
+
 static void test_static(void)
 {
     struct kvfile kv;
@@ -44,8 +65,11 @@ static void test_static(void)
     ok(worst < 1e-6, "static wheel loads = weight / 8 = %.3f kN within %.2g (%ld Newton iterations)",
        want * 1e-3, worst, info.iterations);
     ok(asym < 1e-9, "left and right wheels carry the same P and Q (%.2g)", asym);
-    ok(fabs(info.wheels[0].q_n / info.wheels[0].p_n - tan(info.wheels[0].angle_rad[0])) < 1e-9,
-       "static Q/P = tan(contact angle) = %.5f", info.wheels[0].q_n / info.wheels[0].p_n);
+    double qr, pr, want_qp = rail_frame_qp(&m, y, &info.wheels[0], 0.0, &qr, &pr);
+    ok(fabs(qr / pr - want_qp) < 1e-3 * want_qp,
+       "static Q'/P' %.6f in the rolled rail's frame = -d gap0/d ds + delta C' / C^2 = %.6f "
+       "(rail rolled %.3f mrad; track-axes Q/P %.6f)", qr / pr, want_qp,
+       y[MODEL3D_RAIL_DOF(0, 2)] * 1e3, info.wheels[0].q_n / info.wheels[0].p_n);
     model3d_release(&m);
     kvfile_release(&kv);
 }
@@ -77,8 +101,10 @@ static int solve(struct peaks *p, ...)
  * steady: the static tan(angle) less the spin creep of the coned contact, which pushes
  * each wheel toward its flange by f23 sin(angle) / r (Kalker), reduced by the
  * Shen-Hedrick-Elkins factor k(beta) = 1 - beta / 3 + beta^2 / 27 at beta = f / (mu N)
- * (no longitudinal creep: the wheelset rolls at the centred radius):
- * Q/P = (N sin a - k f23 sin a / r cos a) / P. */
+ * (no longitudinal creep: the wheelset rolls at the centred radius), in the rolled
+ * rail's frame (rail_frame_qp): Q'/P' = (N C (-gap0' + delta C'/C^2) - k f23 sin a / r
+ * cos a) / P'. Returns the equilibrium's track-axes Q/P, which the running model must
+ * hold. */
 static double rolling_qp(const char *track)
 {
     struct kvfile kv;
@@ -93,9 +119,10 @@ static double rolling_qp(const char *track)
                                             m.radius_ref_m;
         double beta = spin / (m.mu * w->normal_n[0]);
         spin *= 1 - beta / 3 + beta * beta / 27;
-        want = (w->normal_n[0] * sin(a) - spin * cos(a)) / w->p_n;
-        ok(fabs(w->q_n / w->p_n - want) < 1e-4, "rolling equilibrium at 300 km/h (%s track): Q/P %.5f, "
-           "expected %.5f", track, w->q_n / w->p_n, want);
+        double qr, pr, want_r = rail_frame_qp(&m, y, w, spin, &qr, &pr);
+        ok(fabs(qr / pr - want_r) < 1e-4, "rolling equilibrium at 300 km/h (%s track): Q'/P' %.5f in the "
+           "rail's frame, expected %.5f", track, qr / pr, want_r);
+        want = w->q_n / w->p_n;
         model3d_release(&m);
     }
     kvfile_release(&kv);
@@ -784,16 +811,11 @@ static void test_superposition(void)
 
 /* The paper's step 2 and the same vehicle: the 3D model at rest on the smooth track
  * against the 2D cross-section model (the paper's State C, the 3D car halved) under
- * the same motion, on El Centro (its first 10 s, with the real records) and the
- * five-cycle 1 Hz sine at 0.05, 0.1 and 0.3 g: max Q/P, max dP/P, lift and relative
- * lateral displacement. Issue 9 asks for 3 % on all four everywhere, flange contact
- * included. Met with the 2D contact at the tape circle (all within 1.6 %, 3.1 % on Q/P
- * at 1 Hz and 0.3 g); since the 2D contact acts at the contact point with the rail's
- * relative roll (model2d_contact.c) and the 3D one does not yet (model3d.h), asserted
- * here is what still holds, max Q/P and dP/P within 3 % on the tread (El Centro at
- * 0.1 g, the sine at 0.05 g; El Centro at 0.05 g is 3.2 % off on Q/P); the rest is
- * printed. Lift and relative lateral
- * displacement below 0.01 mm (a bristle's elastic deflection) compare absolutely. */
+ * the same motion: max Q/P, max dP/P, lift and relative lateral displacement within 3 %
+ * (lift and relative lateral displacement below 0.01 mm, a bristle's elastic
+ * deflection, compared absolutely), on El Centro (its first 10 s, with the real records)
+ * and the five-cycle 1 Hz sine at 0.05, 0.1 and 0.3 g, flange contact included (the
+ * wheels reach the gauge shoulder on the sine from 0.1 g and on El Centro at 0.3 g). */
 static int run_pair(const char *rec, const char *dur, double pga_g, struct peaks *p3, struct peaks *p2)
 {
     char pga[32], r[256];
@@ -838,15 +860,10 @@ static void test_against_2d(void)
                            rel_diff(p3.max_rel_lat_mm, p2.max_rel_lat_mm, 0.01)};
             double worst = fmax(fmax(d[0], d[1]), fmax(d[2], d[3]));
             const char *name = i == 0 ? "El Centro" : "1 Hz sine";
-            printf("# note: %s at %g g at rest, 3D / 2D: max Q/P %.4f / %.4f, dP/P %.4f / %.4f, lift %.3f / "
-                   "%.3f mm, rel. lateral %.3f / %.3f mm (%.1f %% at most)\n", name, pga[j], p3.max_qp,
-                   p2.max_qp, p3.max_unloading, p2.max_unloading, p3.max_lift_mm, p2.max_lift_mm,
-                   p3.max_rel_lat_mm, p2.max_rel_lat_mm, 100 * worst);
-            if (j == 2 || (i == 1 && j == 1) || (i == 0 && j == 0))
-                continue;
-            ok(rc == 0 && d[0] < 0.03 && d[1] < 0.03, "%s at %g g at rest, 3D / 2D: max Q/P %.4f / %.4f, "
-               "dP/P %.4f / %.4f (within 3 %%)", name, pga[j], p3.max_qp, p2.max_qp, p3.max_unloading,
-               p2.max_unloading);
+            ok(rc == 0 && worst < 0.03, "%s at %g g at rest, 3D / 2D: max Q/P %.4f / %.4f, dP/P %.4f / %.4f, "
+               "lift %.3f / %.3f mm, rel. lateral %.3f / %.3f mm (%.1f %% at most)", name, pga[j], p3.max_qp,
+               p2.max_qp, p3.max_unloading, p2.max_unloading, p3.max_lift_mm, p2.max_lift_mm,
+               p3.max_rel_lat_mm, p2.max_rel_lat_mm, 100 * worst);
         }
 }
 
