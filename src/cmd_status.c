@@ -15,7 +15,8 @@ static const char status_usage[] =
     "usage: railquake status NAME|DIR\n"
     "\n"
     "Prints the jobs of jobs/NAME (or DIR) per state, whether a runner is active, the ETA\n"
-    "(median job runtime x jobs left / workers) and every failed job with its reason and\n"
+    "(median job runtime x jobs left / workers), the CPU time per job (median and sum of the\n"
+    "journal's cpu_s, and the median x jobs left) and every failed job with its reason and\n"
     "log file. Exit: 0, or 2 when there is no such queue.\n";
 
 int cmd_status(int argc, char **argv)

@@ -139,7 +139,7 @@ struct event {
     char kind[12];
     char outcome[16];
     char reason[200];
-    double runtime_s;
+    double runtime_s, cpu_s;
 };
 
 /* Value of key in a line of "k=v" tokens (quoted values allowed), into buf. */
@@ -203,6 +203,7 @@ static int parse_events(const char *text, struct event **out, size_t *count)
                 field(buf, "outcome", e->outcome, sizeof e->outcome);
                 field(buf, "reason", e->reason, sizeof e->reason);
                 e->runtime_s = field(buf, "runtime_s", tmp, sizeof tmp) ? atof(tmp) : NAN;
+                e->cpu_s = field(buf, "cpu_s", tmp, sizeof tmp) ? atof(tmp) : NAN;
             }
         }
         line += len + (end ? 1 : 0);
@@ -212,17 +213,17 @@ static int parse_events(const char *text, struct event **out, size_t *count)
     return RQ_OK;
 }
 
-static int push_runtime(struct journal_summary *s, double r)
+static int push_value(double **v, size_t *n, size_t *alloc, double x)
 {
-    if (s->n_runtimes == s->alloc_runtimes) {
-        size_t n = s->alloc_runtimes ? 2 * s->alloc_runtimes : 256;
-        double *p = realloc(s->runtimes, n * sizeof *p);
+    if (*n == *alloc) {
+        size_t a = *alloc ? 2 * *alloc : 256;
+        double *p = realloc(*v, a * sizeof *p);
         if (!p)
             return error_run("out of memory");
-        s->runtimes = p;
-        s->alloc_runtimes = n;
+        *v = p;
+        *alloc = a;
     }
-    s->runtimes[s->n_runtimes++] = r;
+    (*v)[(*n)++] = x;
     return RQ_OK;
 }
 
@@ -238,6 +239,7 @@ static void fold_event(struct journal_job *jj, const struct event *e)
         snprintf(jj->last_outcome, sizeof jj->last_outcome, "%s", e->outcome);
         if (!strcmp(e->outcome, "ok")) {
             jj->runtime_s = e->runtime_s;
+            jj->cpu_s = e->cpu_s;
         } else if (!jj->interrupted) {
             jj->failures++;
             jj->badinput = !strcmp(e->outcome, "badinput");
@@ -267,9 +269,14 @@ int journal_read(const char *path, struct journal_summary *s)
     if (rc < 0)
         return rc;
     /* runtimes in file order, for the median, before sorting by id */
-    for (size_t i = 0; i < n && rc == RQ_OK; i++)
-        if (!strcmp(ev[i].kind, "end") && !strcmp(ev[i].outcome, "ok") && isfinite(ev[i].runtime_s))
-            rc = push_runtime(s, ev[i].runtime_s);
+    for (size_t i = 0; i < n && rc == RQ_OK; i++) {
+        if (strcmp(ev[i].kind, "end") || strcmp(ev[i].outcome, "ok"))
+            continue;
+        if (isfinite(ev[i].runtime_s))
+            rc = push_value(&s->runtimes, &s->n_runtimes, &s->alloc_runtimes, ev[i].runtime_s);
+        if (rc == RQ_OK && isfinite(ev[i].cpu_s))
+            rc = push_value(&s->cpus, &s->n_cpus, &s->alloc_cpus, ev[i].cpu_s);
+    }
     if (n > 1)
         qsort(ev, n, sizeof *ev, cmp_event);
     for (size_t i = 0; i < n && rc == RQ_OK; i++) {
@@ -287,6 +294,7 @@ int journal_read(const char *path, struct journal_summary *s)
             memset(&s->jobs[s->count], 0, sizeof s->jobs[0]);
             memcpy(s->jobs[s->count].id, ev[i].id, 17);
             s->jobs[s->count].runtime_s = NAN;
+            s->jobs[s->count].cpu_s = NAN;
             s->count++;
         }
         fold_event(&s->jobs[s->count - 1], &ev[i]);
@@ -313,5 +321,6 @@ void journal_summary_release(struct journal_summary *s)
 {
     free(s->jobs);
     free(s->runtimes);
+    free(s->cpus);
     memset(s, 0, sizeof *s);
 }

@@ -10,8 +10,9 @@
  * (quotes inside become '). Events:
  *   start   id attempt                      an attempt of a job begins
  *   end     id attempt outcome exit runtime_s it ended; outcome = ok | failed | timeout |
- *           job_pid [signal] [reason]        badinput | interrupted; exit is 128 + sig
- *                                            after a signal
+ *           cpu_s job_pid [signal] [reason]  badinput | interrupted; exit is 128 + sig
+ *                                            after a signal; runtime_s is wall time,
+ *                                            cpu_s the job process's user + system CPU
  *   done    id result                        the result is in place: the job is done
  *   failed  id attempts reason               final failure (no attempt left)
  *   requeue id reason                        put back to pending (orphan, output missing)
@@ -54,6 +55,7 @@ struct journal_job {
     int interrupted;        /* the last attempt ended "interrupted" or never ended */
     int badinput;           /* the last failure was bad input */
     double runtime_s;       /* runtime of the last successful attempt (NaN if none) */
+    double cpu_s;           /* its CPU time, user + system (NaN if none or not recorded) */
     char reason[200];       /* reason of the last failure */
     char last_outcome[16];
 };
@@ -63,6 +65,8 @@ struct journal_summary {
     size_t count, alloc;
     double *runtimes;           /* runtimes of successful attempts, in file order */
     size_t n_runtimes, alloc_runtimes;
+    double *cpus;               /* CPU times of successful attempts that record one */
+    size_t n_cpus, alloc_cpus;
 };
 
 /* Read and summarise path; a missing journal is an empty summary. */

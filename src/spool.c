@@ -481,8 +481,11 @@ static int slot_finish(struct spool *sp, struct slot *s)
     enum outcome out = classify(sp, s, reason, sizeof reason);
     dprintf(s->job.lock_fd, "== %s%s%s after %.3f s\n", outcome_names[out],
             out == OUT_OK ? "" : ": ", out == OUT_OK ? "" : reason, runtime);
-    int n = snprintf(fields, sizeof fields, "attempt=%d outcome=%s exit=%d runtime_s=%.6f job_pid=%ld",
-                     attempt, outcome_names[out], code, runtime, s->job_pid);
+    /* cpu_s: user + system CPU of the job's process (wait4), which the load of the
+     * machine does not inflate as it does the wall time runtime_s */
+    int n = snprintf(fields, sizeof fields,
+                     "attempt=%d outcome=%s exit=%d runtime_s=%.6f cpu_s=%.6f job_pid=%ld", attempt,
+                     outcome_names[out], code, runtime, s->child.cpu_s, s->job_pid);
     if (sig)
         n += snprintf(fields + n, sizeof fields - (size_t)n, " signal=%s", signal_name(sig));
     if (out != OUT_OK)

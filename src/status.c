@@ -108,6 +108,22 @@ static void report_failures(const struct queue *q, const struct journal_summary 
     queue_ids_release(&ids);
 }
 
+/* CPU per job from the journal's cpu_s (user + system of the job's process): what a
+ * campaign costs in core-seconds, whatever the load was while it ran. */
+static void report_cpu(const struct journal_summary *js, size_t left, FILE *fp)
+{
+    if (!js->n_cpus)
+        return;
+    double sum = 0, med = progress_median_s(js->cpus, js->n_cpus);
+    for (size_t i = 0; i < js->n_cpus; i++)
+        sum += js->cpus[i];
+    fprintf(fp, "CPU per job: median %.3g s, %.4g s in all over %zu job%s", med, sum, js->n_cpus,
+            js->n_cpus == 1 ? "" : "s");
+    if (left)
+        fprintf(fp, "; about %.4g CPU s for the %zu left", med * (double)left, left);
+    fprintf(fp, "\n");
+}
+
 int status_report(struct queue *q, FILE *fp)
 {
     size_t n[QUEUE_NSTATES];
@@ -144,6 +160,7 @@ int status_report(struct queue *q, FILE *fp)
         fprintf(fp, "ETA %s at %ld workers (median job %.3g s)%s\n", progress_hms(e, eta, sizeof eta),
                 workers, med, active ? "" : ", once a runner is started");
     }
+    report_cpu(&js, left, fp);
     if (total && n[QUEUE_DONE] == total)
         fprintf(fp, "all %zu jobs done\n", total);
     report_failures(q, &js, fp);

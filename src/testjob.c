@@ -4,6 +4,8 @@
  * Keys (all optional; every one is read, so 'solve' rejects misspellings):
  *   test_mode        ok | segv | abort | hang | exit1 | badinput | sleep | flaky  (ok)
  *   test_sleep_s     wall seconds to sleep before the outcome (required for sleep)
+ *   test_spin_s      CPU seconds to burn (a busy loop) before the outcome: a job whose
+ *                    CPU time is known, for the journal's cpu_s
  *   test_attempts    flaky: fail (exit 1) while the attempt number, read from the
  *                    environment variable SPOOL_ENV_ATTEMPT set by the spooler, is < N
  *   test_ignore_term hang: 1 ignores SIGTERM, so only the spooler's KILL ends it
@@ -40,6 +42,19 @@ static void sleep_wall(double seconds)
     ts.tv_nsec = (long)((seconds - (double)ts.tv_sec) * 1e9);
     while (nanosleep(&ts, &ts) != 0 && errno == EINTR)
         ;
+}
+
+/* Burn 'seconds' of this process's CPU time. */
+static void spin_cpu(double seconds)
+{
+    struct timespec t0, t;
+    volatile double sink = 0.0;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
+    do {
+        for (int i = 0; i < 100000; i++)
+            sink += 1e-9 * (double)i;
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    } while ((double)(t.tv_sec - t0.tv_sec) + 1e-9 * (double)(t.tv_nsec - t0.tv_nsec) < seconds);
 }
 
 static long attempt_number(void)
@@ -108,7 +123,7 @@ static void fill_peaks(const struct job *job, const struct test_curve *tc, struc
 
 struct test_keys {
     const char *mode;
-    double sleep_s;
+    double sleep_s, spin_s;
     long attempts, ignore_term, child, fsize, mode_line;
     struct test_curve tc;
 };
@@ -120,12 +135,13 @@ static int read_test_keys(const struct job *job, struct test_keys *k)
                                         "sleep", "flaky"};
     const struct kvfile *kv = &job->keys;
     const char *mode = "ok";
-    double sleep_s = 0.0;
+    double sleep_s = 0.0, spin_s = 0.0;
     long attempts = 1, ignore_term = 0, child = 0, fsize = -1;
     struct test_curve tc = {0.0, NAN, NAN, NAN};
     int rc;
     if ((rc = kvfile_get_string(kv, "test_mode", &mode, 0)) < 0 ||
         (rc = kvfile_get_double(kv, "test_sleep_s", &sleep_s, !strcmp(mode, "sleep"))) < 0 ||
+        (rc = kvfile_get_double(kv, "test_spin_s", &spin_s, 0)) < 0 ||
         (rc = kvfile_get_long(kv, "test_attempts", &attempts, 0)) < 0 ||
         (rc = kvfile_get_long(kv, "test_ignore_term", &ignore_term, 0)) < 0 ||
         (rc = kvfile_get_long(kv, "test_child", &child, 0)) < 0 ||
@@ -144,6 +160,9 @@ static int read_test_keys(const struct job *job, struct test_keys *k)
     if (sleep_s < 0 || sleep_s > 86400)
         return error_input(kv->path, kvfile_find(kv, "test_sleep_s")->line,
                            "test_sleep_s = %g is outside 0 ... 86400", sleep_s);
+    if (!(spin_s >= 0 && spin_s <= 3600))
+        return error_input(kv->path, kvfile_find(kv, "test_spin_s")->line,
+                           "test_spin_s = %g is outside 0 ... 3600", spin_s);
     int known = 0;
     for (size_t i = 0; i < sizeof modes / sizeof modes[0]; i++)
         known |= !strcmp(mode, modes[i]);
@@ -151,7 +170,7 @@ static int read_test_keys(const struct job *job, struct test_keys *k)
         return error_input(kv->path, mode_line,
                            "test_mode '%s': expected ok, segv, abort, hang, exit1, badinput,"
                            " sleep or flaky", mode);
-    *k = (struct test_keys){mode, sleep_s, attempts, ignore_term, child, fsize, mode_line, tc};
+    *k = (struct test_keys){mode, sleep_s, spin_s, attempts, ignore_term, child, fsize, mode_line, tc};
     return RQ_OK;
 }
 
@@ -174,6 +193,8 @@ int testjob_run(struct job *job, struct peaks *out)
     double sleep_s = k.sleep_s;
     if (sleep_s > 0)
         sleep_wall(sleep_s);
+    if (k.spin_s > 0)
+        spin_cpu(k.spin_s);
     if (!strcmp(mode, "ok") || !strcmp(mode, "sleep")) {
         /* fall through to the row */
     } else if (!strcmp(mode, "segv")) {

@@ -99,6 +99,21 @@ rq plan jobs/d.campaign >/dev/null 2>&1
 RAILQUAKE_RESULTS=$RQ_TMP/elsewhere rq run ./jobs/d -j 1 >/dev/null 2>&1
 check "run DIR works, results under \$RAILQUAKE_RESULTS" [ "$(ls elsewhere/d/jobs | wc -l)" -eq 1 ]
 
+# CPU time per job: the journal's cpu_s is the job's user + system CPU, not its wall time
+mk_campaign u "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = sleep" \
+    "solver.test_sleep_s = 0.3" "solver.test_spin_s = 0, 0.2"
+rq plan jobs/u.campaign >/dev/null 2>&1
+rq run u -j 1 >/dev/null 2>&1
+cpus=$(sed -n 's/.* end id=.* runtime_s=\([0-9.]*\) cpu_s=\([0-9.]*\) .*/\1 \2/p' jobs/u/journal)
+check "journal: both end lines carry cpu_s" [ "$(echo "$cpus" | wc -l)" -eq 2 ]
+check "a job sleeping 0.3 s: runtime_s >= 0.3, cpu_s < 0.1" \
+    sh -c "echo '$cpus' | awk '\$1 >= 0.3 && \$2 < 0.1 { n++ } END { exit n != 1 }'"
+check "a job that burns 0.2 s of CPU: 0.2 <= cpu_s < runtime_s" \
+    sh -c "echo '$cpus' | awk '\$2 >= 0.2 && \$2 < \$1 { n++ } END { exit n != 1 }'"
+rq status u >ustatus.out 2>&1
+check "status: the CPU per job from the journal (median, sum over 2 jobs)" \
+    grep -Eq '^CPU per job: median 0\.[1-2][0-9]* s, 0\.2[0-9]* s in all over 2 jobs$' ustatus.out
+
 # The updating line on a terminal (script(1) gives the run a pty).
 if command -v script >/dev/null 2>&1; then
     mk_campaign t "records = sine:5:2" "pga_g = 0.01:0.01:0.04"

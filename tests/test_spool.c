@@ -86,7 +86,7 @@ static void test_journal(void)
              journal_quote(q + 100, 100, "exit 1: \"quoted\" words"));
     journal_write(&j, "end", a, q);
     journal_write(&j, "start", a, "attempt=2");
-    journal_write(&j, "end", a, "attempt=2 outcome=ok exit=0 runtime_s=2");
+    journal_write(&j, "end", a, "attempt=2 outcome=ok exit=0 runtime_s=2 cpu_s=1.25 job_pid=7");
     journal_write(&j, "done", a, "result=x");
     journal_write(&j, "start", b, "attempt=1");
     journal_write(&j, "start", c, "attempt=1");
@@ -100,6 +100,9 @@ static void test_journal(void)
        "a: 2 attempts, 1 failure, done");
     ok(ja && !strcmp(ja->reason, "exit 1: 'quoted' words"), "a: the quoted reason survives");
     ok(ja && ja->runtime_s == 2.0, "a: runtime of the successful attempt");
+    ok(ja && ja->cpu_s == 1.25, "a: its CPU time");
+    ok(jc && isnan(jc->cpu_s), "c: no CPU time without a successful attempt");
+    ok(s.n_cpus == 1 && s.cpus[0] == 1.25, "only successful CPU times are kept");
     ok(jb && jb->starts == 1 && jb->open_attempt && jb->interrupted && !jb->done,
        "b: a start without an end is an interrupted attempt");
     ok(jc && jc->interrupted && jc->failures == 0, "c: interrupted is not a failure");
