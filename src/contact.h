@@ -218,6 +218,9 @@ int contact_table_build_at(struct contact_table *t, const struct profile *wheel,
 #define CONTACT_CLAMPED_DPHI 2
 int contact_table_lookup(const struct contact_table *t, double ds_m, double dphi_rad,
                          struct contact_geometry *g);
+/* The node derivatives of the interpolants (slopes along ds and dphi, the cross
+ * derivative of gap0), from the cells' node values: called by the build. */
+int contact_table_lookup_prepare(struct contact_table *t);
 void contact_table_release(struct contact_table *t);
 
 /* Zhai's Hertz coefficient G (m/N^{2/3}) for a wheel of radius R (m):

@@ -44,10 +44,11 @@ struct peaks {
     double stop_impacts, max_stop_force_kn;
     /* the record window run (added after the stop columns): the ground motion's length
      * in s, from t = 0, and where the cut came from: "duration_s" (the job's key),
-     * "manifest" (the record's duration_s, the paper's cut) or "record" (all of it);
-     * empty for a job without a record */
+     * "start_s+duration_s" (the job's key from the manifest's start_s), "manifest" (the
+     * record's start_s and duration_s, the paper's cut) or "record" (all of it); empty
+     * for a job without a record */
     double motion_s;
-    char window[16];
+    char window[24];
     /* wheelset lateral force over the static wheel load |Q_0 - Q_1| / Pbar (indices.h) */
     double max_hp, t_max_hp_s;
 };

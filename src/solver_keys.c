@@ -102,8 +102,10 @@ int solver_keys_motion(struct job *job, struct record *rec, struct peaks *out)
     int rc = record_load(rec, job->record, &ropt);
     if (rc < 0)
         return rc;
-    const char *from = !isnan(job->duration_s) ? "duration_s" : isfinite(rec->cut_s) ? "manifest"
-                                                                                  : "record";
+    /* a job's duration_s on a manifest whose cut starts later runs from that start */
+    const char *from = !isnan(job->duration_s) ? (rec->cut_start_s > 0 ? "start_s+duration_s" : "duration_s")
+                       : isfinite(rec->cut_s)  ? "manifest"
+                                               : "record";
     snprintf(out->window, sizeof out->window, "%s", from);
     out->motion_s = record_duration_s(rec);
     if (!isnan(job->pga_g) && (rc = record_scale_to_pga(rec, job->pga_g * RQ_G_M_S2)) < 0)

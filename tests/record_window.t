@@ -63,6 +63,9 @@ check "... PGV of that window scaled (record info --cut)" \
 rq record info late.rec --cut >late.info 2>e
 check "... the window's t = 0 is 7.5 s of the file: the pulse from 0.4 to 0.6 s" \
     grep -q '^PGA 490.3 gal = 0.5000 g; signed +490.33 gal at t = 0.400 s' late.info
+rq solve "$@" model=2d record=late.rec pga_g=0.05 duration_s=0.8 >e2.csv 2>e
+check "... with the job's duration_s = 0.8 the row names both: the manifest's start, then duration_s" \
+    [ "$(col e2.csv motion_s),$(col e2.csv window),$(col e2.csv duration_s)" = "0.8,start_s+duration_s,0.8" ]
 printf 'file = w.dat\nunits = g\nstart_s = 12\n' >past.rec
 rq solve "$@" model=2d record=past.rec pga_g=0.05 >/dev/null 2>e
 check "start_s past the record's end is bad input (exit 2) naming the manifest" \
