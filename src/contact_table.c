@@ -17,6 +17,7 @@
  * the head has a finite, large vertical gap rather than none.
  * The interpolants' node derivatives and the lookup: contact_table_lookup.c. */
 #include "contact.h"
+#include "contact_table_point.h"
 #include "error.h"
 
 #include <math.h>
@@ -210,13 +211,6 @@ static void sample_gap(const struct scan *sc, double xa, double xb, struct sampl
     }
 }
 
-static void no_point(struct contact_point *pt)
-{
-    memset(pt, 0, sizeof *pt);
-    pt->gap0_m = CONTACT_NO_POINT_GAP_M;
-    pt->cos_angle = 1.0;     /* a penetration -(gap0 + dz) C far below zero */
-}
-
 /* The closest sample jb of [j0, j1) refined between its neighbours, or out to the
  * range's true ends x_lo, x_hi beyond the first and last samples. */
 static void range_point(const struct scan *sc, const struct samples *smp, size_t jb,
@@ -226,37 +220,6 @@ static void range_point(const struct scan *sc, const struct samples *smp, size_t
     double a = jb > j0 ? smp->xa + (double)(jb - 1) * smp->h : x_lo;
     double b = jb + 1 < j1 ? smp->xa + (double)(jb + 1) * smp->h : x_hi;
     fill_point(sc, a < b ? refine(sc, a, b) : a, pt);
-}
-
-/* The head of struct contact_geometry is a struct contact_point (contact.h). */
-#define RQ_POINT_FIELDS(X) X(gap0_m) X(angle_rad) X(s_rail_m) X(z_rail_m) X(radius_m) \
-    X(dgap0_dds) X(dangle_dds) X(dgap0_ddphi) X(x_m) X(z_m) X(cos_angle) X(dcos_dds) X(dcos_ddphi)
-
-static inline void main_point(const struct contact_geometry *g, struct contact_point *p)
-{
-#define RQ_GET(f) p->f = g->f;
-    RQ_POINT_FIELDS(RQ_GET)
-#undef RQ_GET
-}
-
-static inline void set_main(struct contact_geometry *g, const struct contact_point *p)
-{
-#define RQ_SET(f) g->f = p->f;
-    RQ_POINT_FIELDS(RQ_SET)
-#undef RQ_SET
-}
-
-/* tread and flange from the main and second points: the main point is flange from
- * zone_rad up and tread below it, the second point takes the other label (whatever
- * its own angle: contact.h). */
-static inline void classify(const struct contact_point *m, const struct contact_point *sec,
-                            double zone_rad, struct contact_point *tread,
-                            struct contact_point *flange)
-{
-    static const struct contact_point none = {.gap0_m = CONTACT_NO_POINT_GAP_M, .cos_angle = 1.0};
-    int fl = m->angle_rad >= zone_rad, two = sec->gap0_m < 0.5 * CONTACT_NO_POINT_GAP_M;
-    *tread = fl ? (two ? *sec : none) : *m;
-    *flange = fl ? *m : (two ? *sec : none);
 }
 
 /* The fade height (1 - r)^2 / r of a second point for r = x / scale below 1
@@ -323,27 +286,27 @@ static void cell_at(const struct scan *sc, double u_min, double u_max, struct sa
         fill_point(sc, xe, &g->tread);
         g->flange = g->tread;
         if (!(sc->split > u_min))
-            no_point(&g->flange);
+            contact_point_none(&g->flange);
     } else {
         /* A zone with no sample lies beyond the split side of the samples: its end
          * at the split is the one nearest the rail head. */
         if (!(sc->split > u_min))
-            no_point(&g->flange);
+            contact_point_none(&g->flange);
         else if (js == 0)
             fill_point(sc, xs, &g->flange);
         else
             range_point(sc, smp, jf, 0, js, xa, fmin(xs, xb), &g->flange);
         if (!(u_max > sc->split))
-            no_point(&g->tread);
+            contact_point_none(&g->tread);
         else if (js >= n)
             fill_point(sc, xs, &g->tread);
         else
             range_point(sc, smp, jt, js, n, fmax(xs, xa), xb, &g->tread);
     }
-    set_main(g, g->flange.gap0_m < g->tread.gap0_m ? &g->flange : &g->tread);
+    contact_point_set_main(g, g->flange.gap0_m < g->tread.gap0_m ? &g->flange : &g->tread);
     /* Second point: the lowest local minimum farther than two samples from the main
      * point's sample. */
-    no_point(&g->second);
+    contact_point_none(&g->second);
     size_t jm = js < n && (js == 0 || gs[jt] <= gs[jf]) ? jt : jf;
     size_t j2 = l1 < n && (l1 + 2 < jm || l1 > jm + 2) ? l1 : l2;
     if (j2 < n && (j2 + 2 < jm || j2 > jm + 2)) {
@@ -359,8 +322,8 @@ static void cell_at(const struct scan *sc, double u_min, double u_max, struct sa
                                    CONTACT_ZONE_FADE_M);
     }
     struct contact_point mp;
-    main_point(g, &mp);
-    classify(&mp, &g->second, sc->zone_rad, &g->tread, &g->flange);
+    contact_point_main(g, &mp);
+    contact_point_classify(&mp, &g->second, sc->zone_rad, &g->tread, &g->flange);
 }
 
 /* ---- build ---------------------------------------------------------------------- */
