@@ -153,6 +153,8 @@ struct contact_track {
     double flange_zone_rad;    /* wheel slope angle that starts the flange zone */
 };
 
+struct contact_roll;   /* contact_roll.h */
+
 struct contact_table {
     double ds_min_m, ds_step_m;
     size_t n_ds;
@@ -167,6 +169,10 @@ struct contact_table {
                               contact angle reaches flange_zone_rad (dphi = 0); NAN if
                               none in [0, ds_max] */
     double flange_zone_rad;
+    /* A one-row table with contact_table_add_roll (contact_roll.h): the gap profiles
+     * of its nodes, which the lookup then searches at the relative roll asked for;
+     * NULL otherwise (the first order in dphi about the closest points). */
+    struct contact_roll *roll;
 };
 
 /* Relative-roll range and resolution of a table over (ds, dphi) (the benchmark test and

@@ -17,6 +17,7 @@
  * the head has a finite, large vertical gap rather than none.
  * The interpolants' node derivatives and the lookup: contact_table_lookup.c. */
 #include "contact.h"
+#include "contact_roll.h"
 #include "contact_table_point.h"
 #include "error.h"
 
@@ -26,7 +27,6 @@
 
 #define SCAN_STEP_M 1e-4          /* largest gap scan step, m */
 #define REFINE_TOL_M 1e-11        /* refinement of the contact point, m */
-#define RAIL_MARGIN_M 1e-3        /* scan this far beyond the rail profile's ends, m */
 
 void contact_table_track_default(struct contact_track *trk)
 {
@@ -43,6 +43,8 @@ void contact_table_release(struct contact_table *t)
     if (!t)
         return;
     free(t->cells);
+    contact_roll_release(t->roll);
+    free(t->roll);
     memset(t, 0, sizeof *t);
 }
 
@@ -222,18 +224,6 @@ static void range_point(const struct scan *sc, const struct samples *smp, size_t
     fill_point(sc, a < b ? refine(sc, a, b) : a, pt);
 }
 
-/* The fade height (1 - r)^2 / r of a second point for r = x / scale below 1
- * (contact.h): 0 and C1 at r = 1, growing without bound as r -> 0 (capped). */
-static double fade(double x, double scale, double height)
-{
-    double r = x / scale;
-    if (!(r < 1))
-        return 0.0;
-    /* capped at 1 mm, some ten approaches: the point is off; a bounded node value
-     * keeps the interpolant between such nodes and loaded ones from overshooting */
-    return r > 1e-9 ? fmin(height * (1 - r) * (1 - r) / r, 1e-3) : 1e-3;
-}
-
 /* Local wheel coordinate (unrotated) where the flange zone starts: the first point,
  * going from the tape circle toward the flange, where the slope reaches tan(zone). */
 static double flange_split(const struct profile *w, double zone_rad)
@@ -317,9 +307,9 @@ static void cell_at(const struct scan *sc, double u_min, double u_max, struct sa
         double ridge = -INFINITY;
         for (size_t j = j2 < jm ? j2 : jm; j <= (j2 < jm ? jm : j2); j++)
             ridge = fmax(ridge, gs[j]);
-        g->second.gap0_m += fade(ridge - g->second.gap0_m, CONTACT_RIDGE_M, CONTACT_RIDGE_M)
-                            + fade(fabs(g->second.angle_rad - sc->zone_rad), CONTACT_ZONE_FADE_RAD,
-                                   CONTACT_ZONE_FADE_M);
+        g->second.gap0_m += contact_fade(ridge - g->second.gap0_m, CONTACT_RIDGE_M, CONTACT_RIDGE_M, NULL)
+                            + contact_fade(fabs(g->second.angle_rad - sc->zone_rad), CONTACT_ZONE_FADE_RAD,
+                                           CONTACT_ZONE_FADE_M, NULL);
     }
     struct contact_point mp;
     contact_point_main(g, &mp);
@@ -452,8 +442,8 @@ int contact_table_build_at(struct contact_table *t, const struct profile *wheel,
     int rc = profile_rotated(&b.rail, rail, cant_rad);
     if (rc != RQ_OK)
         return rc;
-    b.x_lo = b.rail.s_m[0] - RAIL_MARGIN_M;
-    b.x_hi = b.rail.s_m[b.rail.n - 1] + RAIL_MARGIN_M;
+    b.x_lo = b.rail.s_m[0] - CONTACT_RAIL_MARGIN_M;
+    b.x_hi = b.rail.s_m[b.rail.n - 1] + CONTACT_RAIL_MARGIN_M;
     struct samples smp = {.cap = (size_t)((b.x_hi - b.x_lo) / (0.5 * SCAN_STEP_M)) + 8};
     smp.g = malloc(smp.cap * sizeof *smp.g);
     b.smp = &smp;

@@ -3,6 +3,7 @@
  * (contact_table_lookup_prepare), and the O(1) lookup at (ds, dphi). The build of the
  * cells is contact_table.c's. */
 #include "contact.h"
+#include "contact_roll.h"
 #include "contact_table_point.h"
 #include "error.h"
 
@@ -219,34 +220,16 @@ static void interp_point(const struct contact_point *const c[4],
                                + wb * (c[3]->angle_rad - c[2]->angle_rad)) / hx;
 }
 
-/* Cell index and fraction of x on a grid (n nodes from x0 by h); *clamped set when x
- * lies outside (or is NaN). */
-static size_t cell_of(double x, double x0, double h, size_t n, double *frac, int *clamped)
-{
-    double u = (x - x0) / h, umax = (double)(n - 1);
-    *clamped = 0;
-    if (!(u >= 0)) {        /* also catches NaN */
-        u = 0;
-        *clamped = 1;
-    } else if (u > umax) {
-        u = umax;
-        *clamped = 1;
-    }
-    size_t i = (size_t)u;
-    if (i > n - 2)
-        i = n - 2;
-    *frac = u - (double)i;
-    return i;
-}
-
 int contact_table_lookup(const struct contact_table *t, double ds_m, double dphi_rad,
                          struct contact_geometry *g)
 {
+    if (t->roll)
+        return contact_roll_lookup(t->roll, t->flange_zone_rad, ds_m, dphi_rad, g);
     int cds = 0, cdp = 0;
     double fu, fv = 0.0;
-    size_t i = cell_of(ds_m, t->ds_min_m, t->ds_step_m, t->n_ds, &fu, &cds), j = 0, dj = 0;
+    size_t i = contact_cell_of(ds_m, t->ds_min_m, t->ds_step_m, t->n_ds, &fu, &cds), j = 0, dj = 0;
     if (t->n_dphi > 1) {
-        j = cell_of(dphi_rad, t->dphi_min_rad, t->dphi_step_rad, t->n_dphi, &fv, &cdp);
+        j = contact_cell_of(dphi_rad, t->dphi_min_rad, t->dphi_step_rad, t->n_dphi, &fv, &cdp);
         dj = t->n_ds;
     } else {
         fv = isfinite(dphi_rad) ? dphi_rad : 0.0;   /* first order about dphi = 0 */

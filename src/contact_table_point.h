@@ -1,13 +1,17 @@
 /* contact_table_point.h — the small operations on one contact point (contact.h) that
  * the table's build (contact_table.c) and its lookup (contact_table_lookup.c) share:
- * the empty point, the main point at the head of a cell, and the tread / flange
- * labels. Private to those two files. */
+ * the empty point, the main point at the head of a cell, the tread / flange
+ * labels, the fade of a second point and the cell of a lookup. Private to the
+ * contact table's files. */
 #ifndef RQ_CONTACT_TABLE_POINT_H
 #define RQ_CONTACT_TABLE_POINT_H
 
 #include "contact.h"
 
 #include <string.h>
+
+/* Contact is sought this far beyond the rail profile's ends (m). */
+#define CONTACT_RAIL_MARGIN_M 1e-3
 
 /* No contact point: far open (a penetration -(gap0 + dz) C far below zero). */
 static inline void contact_point_none(struct contact_point *pt)
@@ -46,6 +50,44 @@ static inline void contact_point_classify(const struct contact_point *m, const s
     int fl = m->angle_rad >= zone_rad, two = sec->gap0_m < 0.5 * CONTACT_NO_POINT_GAP_M;
     *tread = fl ? (two ? *sec : none) : *m;
     *flange = fl ? *m : (two ? *sec : none);
+}
+
+/* The fade height H (1 - r)^2 / r of a second point for r = x / scale below 1
+ * (contact.h): 0 and C1 at r = 1, growing without bound as r -> 0, capped at 1 mm
+ * (some ten approaches: the point is off; a bounded value keeps the interpolants from
+ * overshooting). Its derivative in x in *dfdx (may be NULL; 0 where capped). */
+static inline double contact_fade(double x, double scale, double height, double *dfdx)
+{
+    double r = x / scale, f = 1e-3, d = 0.0;
+    if (!(r < 1)) {
+        f = 0.0;
+    } else if (r > 1e-9 && height * (1 - r) * (1 - r) / r < 1e-3) {
+        f = height * (1 - r) * (1 - r) / r;
+        d = -height * (1 - r) * (1 + r) / (r * r) / scale;
+    }
+    if (dfdx)
+        *dfdx = d;
+    return f;
+}
+
+/* Cell index and fraction of x on a grid (n nodes from x0 by h); *clamped set when x
+ * lies outside (or is NaN). */
+static inline size_t contact_cell_of(double x, double x0, double h, size_t n, double *frac, int *clamped)
+{
+    double u = (x - x0) / h, umax = (double)(n - 1);
+    *clamped = 0;
+    if (!(u >= 0)) {        /* also catches NaN */
+        u = 0;
+        *clamped = 1;
+    } else if (u > umax) {
+        u = umax;
+        *clamped = 1;
+    }
+    size_t i = (size_t)u;
+    if (i > n - 2)
+        i = n - 2;
+    *frac = u - (double)i;
+    return i;
 }
 
 #endif

@@ -2,6 +2,7 @@
  * theory, stick and slip of the elasto-plastic friction law (integrated), and the
  * cone-and-flange contact table on an analytic 60 kg/m-like rail head. */
 #include "contact.h"
+#include "contact_roll.h"
 #include "error.h"
 #include "tap.h"
 
@@ -641,6 +642,93 @@ done:
     profile_release(&rail_c);
 }
 
+/* ---- the contact at a relative roll (contact_roll.h) ------------------------------- */
+
+/* The closest point of a one-row table at relative roll dphi, against the exact
+ * geometry: a table over (ds, dphi) whose nodes at +-dphi are built directly. The
+ * first order about the closest points of zero roll misses the valleys the roll
+ * brings (the gauge shoulder of 60E1 under S1002, the gauge corner at the flange);
+ * the gap-profile search must not, within the smooth minimum's depth below the closer
+ * valley (CONTACT_MERGE_DS_M |tan a_1 - tan a_2| / 4: 1 um crown to shoulder, up to
+ * 9 um shoulder to gauge corner, 0.3 apart) plus the turn's second order. */
+static double worst_roll_error(const struct contact_table *one, const struct profile *wheel,
+                               const struct profile *rail, double dphi, double *at_ds)
+{
+    struct contact_table ex = {0};
+    double worst = -1;
+    if (contact_table_build(&ex, wheel, rail, 0.46, -0.030, 0.030, 601, dphi, 3) != RQ_OK)
+        return NAN;
+    for (int sgn = -1; sgn <= 1; sgn += 2)
+        for (int k = 0; k <= 146; k++) {
+            double ds = -0.008 + 1e-4 * k;
+            struct contact_geometry a, b;
+            contact_table_lookup(one, ds, sgn * dphi, &a);
+            contact_table_lookup(&ex, ds, sgn * dphi, &b);
+            double e = fabs(fmin(a.gap0_m, a.second.gap0_m) - b.gap0_m);
+            if (e > worst) {
+                worst = e;
+                *at_ds = ds;
+            }
+        }
+    contact_table_release(&ex);
+    return worst;
+}
+
+static void test_roll_search(void)
+{
+    struct profile wheel = {0}, rail = {0};
+    struct contact_table first = {0}, search = {0};
+    if (profile_load(&wheel, "models/profiles/s1002.prof") != RQ_OK
+        || profile_load(&rail, "models/profiles/60e1.prof") != RQ_OK
+        || contact_table_build(&first, &wheel, &rail, 0.46, -0.030, 0.030, 601, 0.0, 1) != RQ_OK
+        || contact_table_build(&search, &wheel, &rail, 0.46, -0.030, 0.030, 601, 0.0, 1) != RQ_OK) {
+        ok(0, "S1002 / 60E1 one-row tables");
+        goto done;
+    }
+    int rc = contact_table_add_roll(&search, &wheel, &rail);
+    ok(rc == RQ_OK && search.roll, "gap profiles of the one-row table built (%zu samples of %.1f mm "
+       "per node)", search.roll ? search.roll->nx : 0, CONTACT_ROLL_STEP_M * 1e3);
+    if (rc != RQ_OK)
+        goto done;
+    double ds_f = 0, ds_s = 0, e_first = worst_roll_error(&first, &wheel, &rail, 3e-3, &ds_f);
+    ok(e_first > 15e-6, "first order about zero roll, 3 mrad: the closest gap off by %.1f um "
+       "(at ds %+.1f mm; the valley the roll brings is missed)", e_first * 1e6, ds_f * 1e3);
+    static const double rolls[] = {0.5e-3, 1e-3, 2e-3, 3e-3, 5e-3};
+    for (size_t k = 0; k < sizeof rolls / sizeof rolls[0]; k++) {
+        double e = worst_roll_error(&search, &wheel, &rail, rolls[k], &ds_s);
+        double bound = rolls[k] <= 3e-3 ? 4e-6 : 10e-6;
+        ok(e < bound, "gap-profile search at +-%.1f mrad: the closest gap within %.2f um of the exact "
+           "geometry over ds -8..6.6 mm (worst at %+.1f mm; bound %.0f um)", rolls[k] * 1e3, e * 1e6,
+           ds_s * 1e3, bound * 1e6);
+    }
+    /* the derivatives are those of the returned gap (one C1 function: the normal force
+     * is the gradient of a potential): central differences over 1e-7 m and 1e-7 rad */
+    double worst = 0;
+    for (int k = 0; k < 400; k++) {
+        double ds = -0.008 + 0.0146 * ((k * 37) % 400) / 400.0, dphi = -6e-3 + 12e-3 * ((k * 91) % 400) / 400.0;
+        struct contact_geometry g, a, b, c, d;
+        contact_table_lookup(&search, ds, dphi, &g);
+        contact_table_lookup(&search, ds - 1e-7, dphi, &a);
+        contact_table_lookup(&search, ds + 1e-7, dphi, &b);
+        contact_table_lookup(&search, ds, dphi - 1e-7, &c);
+        contact_table_lookup(&search, ds, dphi + 1e-7, &d);
+        double e1 = fabs((b.gap0_m - a.gap0_m) / 2e-7 - g.dgap0_dds);
+        double e2 = fabs((d.gap0_m - c.gap0_m) / 2e-7 - g.dgap0_ddphi);
+        worst = fmax(worst, fmax(e1, e2 / 0.01));
+    }
+    ok(worst < 2e-3, "d gap0/d ds and d gap0/d dphi are the derivatives of gap0 (400 points, "
+       "worst %.1e; d/d dphi per 10 mm of arm)", worst);
+    struct contact_geometry g;
+    contact_table_lookup(&search, 0.0, 2e-3, &g);
+    ok(g.angle_rad > 0.055 && g.x_m < -0.009, "centred, the rail rolled 2 mrad outward: contact on "
+       "the gauge shoulder (%.4f rad at x %.2f mm; the crown is 0.024 rad)", g.angle_rad, g.x_m * 1e3);
+done:
+    contact_table_release(&first);
+    contact_table_release(&search);
+    profile_release(&wheel);
+    profile_release(&rail);
+}
+
 int main(void)
 {
     test_hertz();
@@ -648,5 +736,6 @@ int main(void)
     test_cone_table();
     test_s1002();
     test_roll_table();
+    test_roll_search();
     return tap_done();
 }

@@ -1,0 +1,438 @@
+/* contact_roll.c — the contact of a one-row table at any relative roll: the gap
+ * profiles of the ds nodes and their search at the lookup (contact_roll.h says why and
+ * what). */
+#include "contact_roll.h"
+#include "contact_table_point.h"
+#include "error.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void contact_roll_release(struct contact_roll *r)
+{
+    if (!r)
+        return;
+    free(r->z_rail);
+    free(r->node);
+    memset(r, 0, sizeof *r);
+}
+
+/* The wheel's height and its first three derivatives at u (central differences of the
+ * slope of profile.c's C1 cubic for the higher two). */
+static void wheel_at(const struct profile *w, double u, double d[4])
+{
+    const double e = 1e-5;
+    double sp, sm;
+    d[0] = profile_height(w, u, &d[1]);
+    profile_height(w, u + e, &sp);
+    profile_height(w, u - e, &sm);
+    d[2] = (sp - sm) / (2 * e);
+    d[3] = (sp - 2 * d[1] + sm) / (e * e);
+}
+
+/* One node's sample (contact_roll.h): with w = z_w(u), u = x - offset - ds, and d/ds =
+ * -d/du at fixed x: g = w - z_r, g_x = w' - z_r', g_s = -w', g_xs = -w'';
+ * A = u + w w', A_x = 1 + w'^2 + w w'', A_s = -A_x, A_xs = -(3 w' w'' + w w'''). */
+static void node_sample(const double w[4], double u, double zr, double sr,
+                        struct contact_roll_sample *n)
+{
+    n->g = w[0] - zr;
+    n->gx = w[1] - sr;
+    n->gs = -w[1];
+    n->gxs = -w[2];
+    n->a = u + w[0] * w[1];
+    n->ax = 1.0 + w[1] * w[1] + w[0] * w[2];
+    n->as = -n->ax;
+    n->axs = -(3.0 * w[1] * w[2] + w[0] * w[3]);
+}
+
+static int roll_build(struct contact_roll *r, const struct profile *wheel,
+                      const struct profile *rail_canted, const struct contact_table *t,
+                      double x_lo_m, double x_hi_m)
+{
+    memset(r, 0, sizeof *r);
+    size_t nx = (size_t)floor((x_hi_m - x_lo_m) / CONTACT_ROLL_STEP_M) + 1;
+    if (!(x_hi_m > x_lo_m) || nx < 3 || nx > CONTACT_ROLL_MAX_SAMPLES)
+        return error_run("contact gap profile: the rail window %.1f-%.1f mm needs 3 to %d samples "
+                         "of %.2f mm", x_lo_m * 1e3, x_hi_m * 1e3, CONTACT_ROLL_MAX_SAMPLES,
+                         CONTACT_ROLL_STEP_M * 1e3);
+    r->z_rail = malloc(2 * nx * sizeof *r->z_rail);
+    r->node = malloc(nx * t->n_ds * sizeof *r->node);
+    if (!r->z_rail || !r->node) {
+        contact_roll_release(r);
+        return error_run("out of memory for the contact gap profiles (%zu x %zu)", t->n_ds, nx);
+    }
+    r->slope_rail = r->z_rail + nx;
+    r->x0_m = x_lo_m;
+    r->step_m = CONTACT_ROLL_STEP_M;
+    r->nx = nx;
+    r->n_ds = t->n_ds;
+    r->offset_m = t->offset_m;
+    r->cant_rad = t->cant_rad;
+    r->radius_m = t->nominal_radius_m;
+    r->ds_min_m = t->ds_min_m;
+    r->ds_step_m = t->ds_step_m;
+    for (size_t j = 0; j < nx; j++)
+        r->z_rail[j] = profile_height(rail_canted, x_lo_m + (double)j * r->step_m, &r->slope_rail[j]);
+    double u_lo = wheel->s_m[0], u_hi = wheel->s_m[wheel->n - 1];
+    for (size_t i = 0; i < t->n_ds; i++) {
+        double shift = r->offset_m + t->ds_min_m + (double)i * t->ds_step_m;
+        for (size_t j = 0; j < nx; j++) {
+            double u = x_lo_m + (double)j * r->step_m - shift, w[4];
+            struct contact_roll_sample *n = &r->node[i * nx + j];
+            if (u < u_lo || u > u_hi) {
+                memset(n, 0, sizeof *n);
+                n->g = NAN;
+                continue;
+            }
+            wheel_at(wheel, u, w);
+            node_sample(w, u, r->z_rail[j], r->slope_rail[j], n);
+        }
+    }
+    return RQ_OK;
+}
+
+int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
+                           const struct profile *rail)
+{
+    if (t->n_dphi != 1 || t->roll)
+        return error_run("contact gap profiles: only for a one-row table, once");
+    struct profile rail_c = {0};
+    struct contact_roll *r = malloc(sizeof *r);
+    int rc = r ? profile_rotated(&rail_c, rail, t->cant_rad)
+               : error_run("out of memory for the contact gap profiles");
+    if (rc == RQ_OK)
+        rc = roll_build(r, wheel, &rail_c, t, rail_c.s_m[0] - CONTACT_RAIL_MARGIN_M,
+                        rail_c.s_m[rail_c.n - 1] + CONTACT_RAIL_MARGIN_M);
+    profile_release(&rail_c);
+    if (rc != RQ_OK) {
+        free(r);
+        return rc;
+    }
+    t->roll = r;
+    return RQ_OK;
+}
+
+/* ---- the lookup ------------------------------------------------------------------- */
+
+/* One lookup's state: the cell along ds, its Hermite weights, the roll. */
+struct roll_at {
+    const struct contact_roll *r;
+    size_t i;
+    double ds, dphi, on_ds, fu, b[4], db[4];
+};
+
+/* G at sample j interpolated in ds (Hermite), with its x slope Gx, the ds derivatives
+ * Gs, Gxs, and the dphi derivatives A, Ax. */
+struct exact_sample {
+    double G, Gx, Gs, Gxs, A, Ax;
+};
+
+/* The Hermite combination along ds (weights w) of a node field f0, f1 and its ds slope. */
+static double along_ds(const struct roll_at *a, const double *w, double f0, double fs0, double f1,
+                       double fs1)
+{
+    double h = a->r->ds_step_m;
+    return w[0] * f0 + w[1] * h * fs0 + w[2] * f1 + w[3] * h * fs1;
+}
+
+/* The exact sample j (returns 0 where the wheel is not over x_j at either node). */
+static int exact_at(const struct roll_at *a, size_t j, struct exact_sample *e)
+{
+    const struct contact_roll_sample *n0 = &a->r->node[a->i * a->r->nx + j], *n1 = n0 + a->r->nx;
+    if (isnan(n0->g) || isnan(n1->g))
+        return 0;
+    double h = a->r->ds_step_m, p = a->dphi;
+    double g = along_ds(a, a->b, n0->g, n0->gs, n1->g, n1->gs);
+    double gx = along_ds(a, a->b, n0->gx, n0->gxs, n1->gx, n1->gxs);
+    double gs = along_ds(a, a->db, n0->g, n0->gs, n1->g, n1->gs) / h;
+    double gxs = along_ds(a, a->db, n0->gx, n0->gxs, n1->gx, n1->gxs) / h;
+    e->A = along_ds(a, a->b, n0->a, n0->as, n1->a, n1->as);
+    e->Ax = along_ds(a, a->b, n0->ax, n0->axs, n1->ax, n1->axs);
+    double as = along_ds(a, a->db, n0->a, n0->as, n1->a, n1->as) / h;
+    double axs = along_ds(a, a->db, n0->ax, n0->axs, n1->ax, n1->axs) / h;
+    e->G = g + p * e->A;
+    e->Gx = gx + p * e->Ax;
+    e->Gs = a->on_ds * (gs + p * as);
+    e->Gxs = a->on_ds * (gxs + p * axs);
+    return 1;
+}
+
+/* A cheap estimate of G at every sample, linear along ds, for finding the valleys (the
+ * points themselves are exact); NAN where the wheel is not over x_j. */
+static void estimate_all(const struct roll_at *a, double *G)
+{
+    const struct contact_roll *r = a->r;
+    const struct contact_roll_sample *n0 = &r->node[a->i * r->nx], *n1 = n0 + r->nx;
+    double f = a->fu, p = a->dphi;
+    for (size_t j = 0; j < r->nx; j++)
+        G[j] = (1 - f) * (n0[j].g + p * n0[j].a) + f * (n1[j].g + p * n1[j].a);
+}
+
+/* A stationary point of the cubic in x on [x_j, x_j+1] from its end samples e0, e1: a
+ * minimum (sense +1) or a maximum (-1), at fraction *t; dG/dt = alpha t^2 + beta t +
+ * gamma. Returns 0 if there is none in the interval. */
+static int stationary(const struct exact_sample *e0, const struct exact_sample *e1, double h, int sense,
+                      double *t)
+{
+    double alpha = 6 * e0->G + 3 * h * e0->Gx - 6 * e1->G + 3 * h * e1->Gx;
+    double beta = -6 * e0->G - 4 * h * e0->Gx + 6 * e1->G - 2 * h * e1->Gx, gamma = h * e0->Gx;
+    double roots[2];
+    int n = 0;
+    if (fabs(alpha) <= 1e-12 * (fabs(beta) + fabs(gamma))) {
+        if (beta != 0)
+            roots[n++] = -gamma / beta;
+    } else {
+        double disc = beta * beta - 4 * alpha * gamma;
+        if (disc >= 0) {
+            double q = -0.5 * (beta + copysign(sqrt(disc), beta));
+            roots[n++] = q / alpha;
+            if (q != 0)
+                roots[n++] = gamma / q;
+        }
+    }
+    for (int k = 0; k < n; k++)
+        if (roots[k] >= 0 && roots[k] <= 1 && sense * (2 * alpha * roots[k] + beta) > 0) {
+            *t = roots[k];
+            return 1;
+        }
+    return 0;
+}
+
+/* A stationary (or edge) point of G: where, its value and derivatives. */
+struct stat_point {
+    double x, G, Gs, Gp, Gxx, Gxs, Gxp, t;
+    size_t j;
+    int interior;
+};
+
+static void cubic_at(const struct exact_sample *e0, const struct exact_sample *e1, double h, double t,
+                     struct stat_point *sp)
+{
+    double b[4], db[4], d2[4] = {12 * t - 6, 6 * t - 4, 6 - 12 * t, 6 * t - 2};
+    profile_hermite_basis(t, b, db);
+#define RQ_H(w, f, fx) (w[0] * e0->f + w[1] * h * e0->fx + w[2] * e1->f + w[3] * h * e1->fx)
+    sp->G = RQ_H(b, G, Gx);
+    sp->Gs = RQ_H(b, Gs, Gxs);
+    sp->Gp = RQ_H(b, A, Ax);
+    sp->Gxx = RQ_H(d2, G, Gx) / (h * h);
+    sp->Gxs = RQ_H(db, Gs, Gxs) / h;
+    sp->Gxp = RQ_H(db, A, Ax) / h;
+#undef RQ_H
+}
+
+/* The exact local minimum (sense +1) or maximum (-1) of G nearest sample j: downhill
+ * (uphill) along the exact slopes to the interval where the slope changes sign and the
+ * stationary point there; an edge of the window or of the wheel reached first is the
+ * point itself (its derivatives those at fixed x). */
+static void local_extremum(const struct roll_at *a, size_t j, int sense, struct stat_point *sp)
+{
+    const struct contact_roll *r = a->r;
+    struct exact_sample e0, e1;
+    double h = r->step_m;
+    memset(sp, 0, sizeof *sp);
+    if (!exact_at(a, j, &e0)) {
+        sp->G = NAN;
+        return;
+    }
+    int dir = sense * e0.Gx < 0 ? 1 : -1;
+    for (;;) {
+        if ((dir < 0 && j == 0) || (dir > 0 && j + 1 >= r->nx))
+            break;
+        size_t k = dir > 0 ? j + 1 : j - 1;
+        if (!exact_at(a, k, &e1))
+            break;
+        const struct exact_sample *lo = dir > 0 ? &e0 : &e1, *hi = dir > 0 ? &e1 : &e0;
+        double t;
+        if (stationary(lo, hi, h, sense, &t)) {
+            cubic_at(lo, hi, h, t, sp);
+            sp->j = dir > 0 ? j : k;
+            sp->t = t;
+            sp->x = r->x0_m + ((double)sp->j + t) * h;
+            sp->interior = 1;
+            return;
+        }
+        if (dir * sense * e1.Gx >= 0)
+            break;   /* the slope turned at the sample itself */
+        j = k;
+        e0 = e1;
+    }
+    sp->G = e0.G;
+    sp->Gs = e0.Gs;
+    sp->Gp = e0.A;
+    sp->j = j;
+    sp->x = r->x0_m + (double)j * h;
+}
+
+/* The contact point at a minimum of G (contact.h's fields): the angle that of the
+ * rail's slope there (the common tangent), C1 in x by the rail's cubic; the point's
+ * motion dx/dp = -G_xp / G_xx carries the angle and C. slope: the rail's slope there
+ * and its derivatives in (ds, dphi). */
+static void point_of(const struct roll_at *a, const struct stat_point *sp, struct contact_point *pt,
+                     double slope[3])
+{
+    const struct contact_roll *r = a->r;
+    size_t k = sp->j + 1 < r->nx ? sp->j : sp->j - 1;
+    double t = sp->j + 1 < r->nx ? sp->t : 1.0, h = r->step_m, b[4], db[4];
+    double d2[4] = {12 * t - 6, 6 * t - 4, 6 - 12 * t, 6 * t - 2};
+    profile_hermite_basis(t, b, db);
+    const double *z = r->z_rail, *sl = r->slope_rail;
+#define RQ_H(w) (w[0] * z[k] + w[1] * h * sl[k] + w[2] * z[k + 1] + w[3] * h * sl[k + 1])
+    double zr = RQ_H(b), s = RQ_H(db) / h, s_x = RQ_H(d2) / (h * h);
+#undef RQ_H
+    double dx_ds = 0, dx_dp = 0, q = 1.0 + s * s;
+    if (sp->interior && sp->Gxx > 0) {
+        dx_ds = -sp->Gxs / sp->Gxx;
+        dx_dp = -sp->Gxp / sp->Gxx;
+    }
+    slope[0] = s;
+    slope[1] = s_x * dx_ds;
+    slope[2] = s_x * dx_dp;
+    memset(pt, 0, sizeof *pt);
+    pt->gap0_m = sp->G;
+    pt->dgap0_dds = sp->Gs;
+    pt->dgap0_ddphi = sp->Gp;
+    pt->angle_rad = atan(s);
+    pt->cos_angle = 1.0 / sqrt(q);
+    pt->dangle_dds = s_x / q * dx_ds;
+    pt->dcos_dds = -s / (q * sqrt(q)) * s_x * dx_ds;
+    pt->dcos_ddphi = -s / (q * sqrt(q)) * s_x * dx_dp;
+    pt->x_m = sp->x;
+    pt->z_m = zr;
+    double cc = cos(r->cant_rad), sn = sin(r->cant_rad);
+    pt->s_rail_m = cc * sp->x + sn * zr;
+    pt->z_rail_m = -sn * sp->x + cc * zr;
+    /* the turned wheel's point (uw, zw) back in the wheel's frame: its rolling radius */
+    double uw = sp->x - r->offset_m - a->ds, zw = sp->G + zr;
+    pt->radius_m = r->radius_m - (-sin(a->dphi) * uw + cos(a->dphi) * zw);
+}
+
+/* The main point (the closer) and the second (the farther, faded by its ridge and the
+ * flange-zone angle; sl_lo, sl_hi their slopes with derivatives, point_of); while the
+ * ridge is low the main point is their C1 smooth minimum min(a, b) - q^2 / (4 k), q =
+ * max(k - |a - b|, 0): one conformal patch whose point passes from one valley to the
+ * other while their gaps differ by less than k, instead of jumping where they are
+ * equal. Their gap difference changes by |tan a_hi - tan a_lo| per metre of lateral
+ * shift, so k = CONTACT_MERGE_DS_M |tan a_hi - tan a_lo| psi spreads the passage over
+ * that much lateral shift; psi = h / (h + CONTACT_MERGE_BIRTH_M) (1 - h /
+ * CONTACT_RIDGE_M)^2, h the ridge's height above the second point, is 0 when a valley
+ * is born or dies (h = 0, so the main point does not jump) and once the ridge is high
+ * (two separate contacts). */
+static void choose(const struct contact_point *lo, const struct contact_point *hi, const double sl_lo[3],
+                   const double sl_hi[3], const struct stat_point *ridge, double zone_rad,
+                   struct contact_point *m, struct contact_point *sec)
+{
+    *m = *lo;
+    *sec = *hi;
+    double h = ridge->G - hi->gap0_m, dh[2] = {ridge->Gs - hi->dgap0_dds, ridge->Gp - hi->dgap0_ddphi};
+    double df_r, df_z, da = hi->angle_rad - zone_rad;
+    sec->gap0_m += contact_fade(h, CONTACT_RIDGE_M, CONTACT_RIDGE_M, &df_r) +
+                   contact_fade(fabs(da), CONTACT_ZONE_FADE_RAD, CONTACT_ZONE_FADE_M, &df_z);
+    sec->dgap0_dds += df_r * dh[0] + df_z * (da < 0 ? -1.0 : 1.0) * hi->dangle_dds;
+    sec->dgap0_ddphi += df_r * dh[1];
+    double rr = h / CONTACT_RIDGE_M, b = CONTACT_MERGE_BIRTH_M;
+    if (!(h > 0) || !(rr < 1))
+        return;
+    double ds_sl = sl_hi[0] - sl_lo[0], sg = ds_sl < 0 ? -1.0 : 1.0;
+    double psi = h / (h + b) * (1 - rr) * (1 - rr);
+    double dpsi_dh = b / ((h + b) * (h + b)) * (1 - rr) * (1 - rr) - h / (h + b) * 2 * (1 - rr) / CONTACT_RIDGE_M;
+    double k = CONTACT_MERGE_DS_M * fabs(ds_sl) * psi, q = k - (hi->gap0_m - lo->gap0_m);
+    if (!(q > 0) || !(k > 0))
+        return;
+    double w = q / (2 * k), ds_dk = -q * (2 * k - q) / (4 * k * k);
+    double gk[2], gw[2];
+    double dlo[2] = {lo->dgap0_dds, lo->dgap0_ddphi}, dhi[2] = {hi->dgap0_dds, hi->dgap0_ddphi};
+    for (int p = 0; p < 2; p++) {
+        gk[p] = CONTACT_MERGE_DS_M * (sg * (sl_hi[1 + p] - sl_lo[1 + p]) * psi + fabs(ds_sl) * dpsi_dh * dh[p]);
+        gw[p] = (gk[p] - (dhi[p] - dlo[p])) / (2 * k) - q * gk[p] / (2 * k * k);
+    }
+    double v = 1.0 - w;
+#define RQ_MIX(fl) m->fl = v * lo->fl + w * hi->fl;
+    RQ_POINT_FIELDS(RQ_MIX)
+#undef RQ_MIX
+    m->gap0_m = lo->gap0_m - q * q / (4 * k);
+    m->dgap0_dds = v * dlo[0] + w * dhi[0] + ds_dk * gk[0];
+    m->dgap0_ddphi = v * dlo[1] + w * dhi[1] + ds_dk * gk[1];
+    m->dcos_dds += (hi->cos_angle - lo->cos_angle) * gw[0];
+    m->dcos_ddphi += (hi->cos_angle - lo->cos_angle) * gw[1];
+    m->dangle_dds += (hi->angle_rad - lo->angle_rad) * gw[0];
+}
+
+/* The samples' global minimum jm and the lowest other local minimum more than two
+ * samples from it (*j2 = nx if none), with the largest sample between them (*jr). */
+static int find_minima(const double *G, size_t nx, size_t *jm, size_t *j2, size_t *jr)
+{
+    size_t m = nx, l1 = nx, l2 = nx;
+    for (size_t j = 0; j < nx; j++) {
+        if (isnan(G[j]))
+            continue;
+        if (m == nx || G[j] < G[m])
+            m = j;
+        int left = j > 0 && !isnan(G[j - 1]), right = j + 1 < nx && !isnan(G[j + 1]);
+        if (left && right && G[j] < G[j - 1] && G[j] <= G[j + 1]) {
+            if (l1 == nx || G[j] < G[l1]) {
+                l2 = l1;
+                l1 = j;
+            } else if (l2 == nx || G[j] < G[l2]) {
+                l2 = j;
+            }
+        }
+    }
+    if (m == nx)
+        return 0;
+    size_t far1 = l1 < nx && (l1 + 2 < m || l1 > m + 2), far2 = l2 < nx && (l2 + 2 < m || l2 > m + 2);
+    *jm = m;
+    *j2 = far1 ? l1 : far2 ? l2 : nx;
+    *jr = nx;
+    if (*j2 < nx) {
+        size_t a = *j2 < m ? *j2 : m, b = *j2 < m ? m : *j2;
+        *jr = a + 1;
+        for (size_t j = a + 1; j < b; j++)
+            if (!isnan(G[j]) && G[j] > G[*jr])
+                *jr = j;
+    }
+    return 1;
+}
+
+int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
+                        double dphi_rad, struct contact_geometry *g)
+{
+    int cds = 0;
+    double fu, G[CONTACT_ROLL_MAX_SAMPLES];
+    struct roll_at a = {.r = r, .dphi = isfinite(dphi_rad) ? dphi_rad : 0.0};
+    a.i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, &cds);
+    a.ds = r->ds_min_m + ((double)a.i + fu) * r->ds_step_m;
+    a.on_ds = cds ? 0.0 : 1.0;
+    a.fu = fu;
+    profile_hermite_basis(fu, a.b, a.db);
+    estimate_all(&a, G);
+    size_t jm, j2, jr;
+    struct contact_point m, sec;
+    struct stat_point p1, p2, ridge;
+    memset(g, 0, sizeof *g);
+    contact_point_none(&sec);
+    contact_point_none(&m);
+    if (find_minima(G, r->nx, &jm, &j2, &jr)) {
+        double sl1[3], sl2[3];
+        local_extremum(&a, jm, 1, &p1);
+        point_of(&a, &p1, &m, sl1);
+        if (j2 < r->nx) {
+            local_extremum(&a, j2, 1, &p2);
+            local_extremum(&a, jr, -1, &ridge);
+            /* two valleys with a ridge between them (each search may end in the other's) */
+            if (fabs(p2.x - p1.x) > 2 * r->step_m && ridge.G > fmax(p1.G, p2.G)) {
+                struct contact_point c2, lo, hi;
+                point_of(&a, &p2, &c2, sl2);
+                int first = p1.G <= p2.G;
+                lo = first ? m : c2;
+                hi = first ? c2 : m;
+                choose(&lo, &hi, first ? sl1 : sl2, first ? sl2 : sl1, &ridge, flange_zone_rad, &m, &sec);
+            }
+        }
+    }
+    contact_point_set_main(g, &m);
+    g->second = sec;
+    contact_point_classify(&m, &sec, flange_zone_rad, &g->tread, &g->flange);
+    return cds ? CONTACT_CLAMPED_DS : 0;
+}

@@ -1,0 +1,69 @@
+/* contact_roll.h — the contact of a one-row table (contact.h) at any relative roll.
+ *
+ * Why: on S1002 / 60E1 the gap between the profiles is nearly flat across the tread
+ * (the crown and the gauge shoulder 10 mm apart, 20-60 um apart in height), so a roll
+ * of the wheel relative to its rail of 0.5-2 mrad moves the closest point from one to
+ * the other, and a valley of the gap that does not exist at zero roll can take the
+ * load (a valley born by the roll). A table over (ds, dphi) interpolated across that
+ * overshoots; the closest points of zero roll turned to first order miss the valleys
+ * born by the roll (20 um of gap at 3 mrad against a 61 um static approach).
+ *
+ * What: for each ds node, the gap profile over the rail, g(x) = z_w(u) - z_r(x) with
+ * u = x - offset - ds (pair frame, cant included), and the moment arm A(x) = u + z_w
+ * z_w'(u) of a wheel point turned by dphi about the tape circle (it moves to (u - z_w
+ * dphi, z_w + u dphi): the turned wheel's height over x is z_w + A dphi, its error
+ * dphi^2 z / 2 below 0.05 um at 10 mrad on the tread), sampled every
+ * CONTACT_ROLL_STEP_M with their x, ds and cross derivatives. The rolled gap
+ * G(x; ds, dphi) = g + A dphi is then one C1 function, bicubic Hermite in (x, ds) on
+ * the samples and nodes. A lookup finds its global minimum over x (the main point) and
+ * the lowest other local minimum (the second point) with the ridge between them, each
+ * at the exact stationary point of the cubic in x, and differentiates them by the
+ * envelope theorem (dV/dp = dG/dp there): the geometry and its derivatives are those
+ * of one smooth function at every (ds, dphi), so the normal force stays the gradient
+ * of a potential. The two points then make one conformal patch while the ridge is low
+ * or two contacts once it is high (contact_roll.c, choose). */
+#ifndef RQ_CONTACT_ROLL_H
+#define RQ_CONTACT_ROLL_H
+
+#include "contact.h"
+
+/* Lateral sample step of the gap profiles (m): the cubic Hermite with exact slopes
+ * errs by step^4 |G''''| / 384, below 0.01 um on the flange root's 15 mm radius. */
+#define CONTACT_ROLL_STEP_M 0.5e-3
+/* The passage of the main point from one valley of the gap to another (contact_roll.c,
+ * choose) is spread over CONTACT_MERGE_DS_M of lateral shift: chosen, the 0.1 mm cell
+ * of the contact tables that smoothed it before (a crown-to-shoulder exchange on
+ * S1002 / 60E1, 0.04 apart in slope, then blends over 4 um of gap, the smooth minimum
+ * at most 1 um below the closer valley against the 61 um static approach; shoulder to
+ * gauge corner, 0.3 apart, over 30 um, at most 8 um below). A valley born or dying
+ * enters the blend over CONTACT_MERGE_BIRTH_M of ridge height (chosen, 1 um). */
+#define CONTACT_MERGE_DS_M 0.1e-3
+#define CONTACT_MERGE_BIRTH_M 1e-6
+/* Most samples a gap profile may have (a rail head with its margins is ~80 mm). */
+#define CONTACT_ROLL_MAX_SAMPLES 400
+
+/* Node data of one sample: g, A and their derivatives in x, ds and both. */
+struct contact_roll_sample {
+    double g, gx, gs, gxs, a, ax, as, axs;
+};
+
+struct contact_roll {
+    double x0_m, step_m;       /* rail abscissae x_j = x0 + j step (pair frame) */
+    size_t nx, n_ds;
+    double *z_rail, *slope_rail;         /* per sample */
+    struct contact_roll_sample *node;    /* [i * nx + j]; g = NAN: no wheel over x_j */
+    double offset_m, cant_rad, radius_m, ds_min_m, ds_step_m;
+};
+
+/* Gives the one-row table t (built from wheel and rail, contact.h) its gap profiles:
+ * its lookups then search them at the relative roll. Errors return RQ_ERR_RUN and
+ * leave t as it was. contact_table_release frees them. */
+int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
+                           const struct profile *rail);
+void contact_roll_release(struct contact_roll *r);
+/* The geometry at (ds, dphi) in the fields of contact.h (main, second, tread, flange),
+ * derivatives included; returns CONTACT_CLAMPED_DS when ds lies outside the nodes. */
+int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
+                        double dphi_rad, struct contact_geometry *g);
+
+#endif
