@@ -187,18 +187,31 @@ void model2d_release(struct model2d *m)
 
 /* ---- equations of motion ------------------------------------------------------------ */
 
+void model2d_pose_init(struct model2d_pose *p, const struct model2d *m, const double *q,
+                       const double *v)
+{
+    p->q = q;
+    p->v = v;
+    for (int b = 0; b < m->n_bodies; b++) {
+        p->rot[b][0] = cos(q[3 * b + MODEL2D_PHI]);
+        p->rot[b][1] = sin(q[3 * b + MODEL2D_PHI]);
+    }
+}
+
 int model2d_forces(const struct model2d *m, const double *y, double ag, double *f, double *zdot,
                    struct model2d_wheel wheels[MODEL2D_WHEELS])
 {
-    const double *q = y, *v = y + m->nq, *z = y + 2 * m->nq;
+    const double *z = y + 2 * m->nq;
+    struct model2d_pose p;
     int clamped = 0;
+    model2d_pose_init(&p, m, y, y + m->nq);
     for (int i = 0; i < m->nq; i++)
         f[i] = -m->weight[i];
     for (int b = 0; b < m->n_bodies; b++)
         f[3 * b] -= m->mass[3 * b] * ag;
-    model2d_connector_forces(m, q, v, f);
+    model2d_connector_forces(m, &p, f);
     for (int w = 0; w < MODEL2D_WHEELS; w++)
-        clamped |= model2d_contact_force(m, w, q, v, z + MODEL2D_ZONES * w, f,
+        clamped |= model2d_contact_force(m, w, &p, z + MODEL2D_ZONES * w, f,
                                          zdot + MODEL2D_ZONES * w, wheels ? &wheels[w] : NULL);
     return clamped;
 }
@@ -221,12 +234,33 @@ int model2d_eval(const struct model2d *m, double t, const double *y, double *ydo
     return rc;
 }
 
+int model2d_observe(const struct model2d *m, const double *y, struct model2d_observation *o)
+{
+    double f[MODEL2D_MAX_DOF] = {0}, zdot[MODEL2D_ZONES];   /* scratch: not wanted here */
+    struct model2d_pose p;
+    int clamped = 0;
+    model2d_pose_init(&p, m, y, y + m->nq);
+    double contact = 0;
+    for (int w = 0; w < MODEL2D_WHEELS; w++) {
+        clamped |= model2d_contact_force(m, w, &p, y + 2 * m->nq + MODEL2D_ZONES * w, f, zdot,
+                                         &o->wheels[w]);
+        contact += o->wheels[w].energy_j;
+    }
+    /* summed as model2d_energy does, so the two agree to the last bit */
+    o->energy_j = model2d_energy_kinetic_gravity(m, y) + model2d_connector_energy(m, &p) + contact;
+    double travel;
+    o->stop_force_n = model2d_connector_stop_force(m, &p, &travel);
+    o->stop_travel_m = m->stop_present ? travel : -1.0;
+    return clamped;
+}
+
 void model2d_events(const struct model2d *m, const double *y, double g[MODEL2D_EVENTS])
 {
-    const double *q = y, *v = y + m->nq;
-    model2d_contact_events(m, q, v, g);
+    struct model2d_pose p;
+    model2d_pose_init(&p, m, y, y + m->nq);
+    model2d_contact_events(m, &p, g);
     double sign, ra[2], rb[2];
-    g[MODEL2D_CONTACTS] = m->stop_present ? model2d_connector_stop_travel(m, q, v, &sign, NULL, ra, rb)
+    g[MODEL2D_CONTACTS] = m->stop_present ? model2d_connector_stop_travel(m, &p, &sign, NULL, ra, rb)
                                           : -1.0;
 }
 

@@ -56,6 +56,14 @@ enum model2d_slab { MODEL2D_SLAB_BOLTED, MODEL2D_SLAB_MORTAR };
 #define MODEL2D_MAX_STATE (2 * MODEL2D_MAX_DOF + MODEL2D_CONTACTS)
 #define MODEL2D_MAX_SPRINGS 24
 
+/* The displacements q and velocities v of one evaluation with the cosine and sine of
+ * every body's roll, computed once (model2d_pose_init) for all the connectors and
+ * contacts that use them: one cos/sin pair per body instead of one per spring end. */
+struct model2d_pose {
+    const double *q, *v;
+    double rot[MODEL2D_BODY_MAX][2];    /* cos, sin of q[3 b + MODEL2D_PHI] */
+};
+
 /* Choices a job may override; NULL / -1 keep the params file's value. */
 struct model2d_options {
     const char *slab;           /* "bolted" | "mortar" */
@@ -143,6 +151,7 @@ struct model2d_wheel {
     int flange;                     /* the flange zone is loaded */
     int clamped;                    /* outside the contact table */
     int derailed;                   /* the flange over the rail top, lifted (derailment.h) */
+    double energy_j;                /* the contact's Hertz and bristle energy (J) */
 };
 
 /* Reads the params file (kv) and opt; builds profiles, contact table and DOF layout.
@@ -157,6 +166,18 @@ int model2d_eval(const struct model2d *m, double t, const double *y, double *ydo
 /* Generalised forces f(q, v, z) at ground acceleration ag (N, N m); no mass division. */
 int model2d_forces(const struct model2d *m, const double *y, double ag, double *f,
                    double *zdot, struct model2d_wheel wheels[MODEL2D_WHEELS]);
+/* What the run samples at the index grid, without the spring forces and accelerations
+ * an evaluation computes: model2d_eval's wheels and return value, model2d_energy, the
+ * bump stop's travel g[MODEL2D_CONTACTS] of model2d_events and its force, each equal to
+ * the last bit to what those functions give, from one contact evaluation per wheel. */
+struct model2d_observation {
+    struct model2d_wheel wheels[MODEL2D_WHEELS];
+    double energy_j, stop_travel_m, stop_force_n;
+};
+int model2d_observe(const struct model2d *m, const double *y, struct model2d_observation *o);
+/* The pose of displacements q and velocities v: the rolls' cos and sin. */
+void model2d_pose_init(struct model2d_pose *p, const struct model2d *m, const double *q,
+                       const double *v);
 /* Event functions for root-finding: g[2 w + zone] = penetration of wheel w's tread /
  * flange zone (m; 0 at lift-off, touch-down and flange contact), g[4] = bump-stop
  * travel beyond the clearance (m; 0 at impact and release; -1 without a stop). */
@@ -166,6 +187,8 @@ void model2d_events(const struct model2d *m, const double *y, double g[MODEL2D_E
  * Hertz + bristles + gravity (J). Conserved when dampers and friction are off and
  * there is no base motion. */
 double model2d_energy(const struct model2d *m, const double *y);
+/* Its kinetic and gravitational part (J). */
+double model2d_energy_kinetic_gravity(const struct model2d *m, const double *y);
 /* Sparsity of df/dy in CSC (diagonal included): col_ptr[ny + 1], row_idx[*nnz];
  * row_idx must hold ny * ny entries. */
 void model2d_pattern(const struct model2d *m, int *col_ptr, int *row_idx, int *nnz);

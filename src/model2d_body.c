@@ -6,16 +6,17 @@
 
 #include <math.h>
 
-void model2d_body_point_motion(const double *q, const double *v, int b, const double r[2],
+void model2d_body_point_motion(const struct model2d_pose *p, int b, const double r[2],
                                double u[2], double ud[2], double rr[2])
 {
+    const double *q = p->q, *v = p->v;
     if (b < 0) {
         u[0] = u[1] = ud[0] = ud[1] = 0;
         rr[0] = r[0];
         rr[1] = r[1];
         return;
     }
-    double c = cos(q[3 * b + 2]), s = sin(q[3 * b + 2]);
+    double c = p->rot[b][0], s = p->rot[b][1];
     rr[0] = c * r[0] - s * r[1];
     rr[1] = s * r[0] + c * r[1];
     u[0] = q[3 * b] + rr[0] - r[0];

@@ -30,14 +30,14 @@ struct spring_state {
     double d[2], dd[2], du[2], ra[2], rb[2], cs, sn;
 };
 
-static void spring_state(const struct model2d_spring *s, const double *q, const double *v,
+static void spring_state(const struct model2d_spring *s, const struct model2d_pose *p,
                          struct spring_state *st)
 {
     double ua[2], uda[2], ub[2], udb[2];
-    model2d_body_point_motion(q, v, s->a, s->ra, ua, uda, st->ra);
-    model2d_body_point_motion(q, v, s->b, s->rb, ub, udb, st->rb);
-    double phi = s->b >= 0 ? q[3 * s->b + 2] : 0.0, w = s->b >= 0 ? v[3 * s->b + 2] : 0.0;
-    double c = cos(phi), sn = sin(phi);
+    model2d_body_point_motion(p, s->a, s->ra, ua, uda, st->ra);
+    model2d_body_point_motion(p, s->b, s->rb, ub, udb, st->rb);
+    double w = s->b >= 0 ? p->v[3 * s->b + 2] : 0.0;
+    double c = s->b >= 0 ? p->rot[s->b][0] : 1.0, sn = s->b >= 0 ? p->rot[s->b][1] : 0.0;
     double du[2] = {ua[0] - ub[0], ua[1] - ub[1]}, dv[2] = {uda[0] - udb[0], uda[1] - udb[1]};
     st->cs = c;
     st->sn = sn;
@@ -50,12 +50,12 @@ static void spring_state(const struct model2d_spring *s, const double *q, const 
     st->dd[1] = -sn * dv[0] + c * dv[1] + w * (-c * du[0] - sn * du[1]);
 }
 
-static void springs_force(const struct model2d *m, const double *q, const double *v, double *f)
+static void springs_force(const struct model2d *m, const struct model2d_pose *p, double *f)
 {
     for (int i = 0; i < m->n_springs; i++) {
         const struct model2d_spring *s = &m->springs[i];
         struct spring_state st;
-        spring_state(s, q, v, &st);
+        spring_state(s, p, &st);
         double fl[2];
         for (int k = 0; k < 2; k++)
             fl[k] = s->f0[k] - (s->k[k] * st.d[k] + s->c[k] * st.dd[k]);
@@ -67,12 +67,12 @@ static void springs_force(const struct model2d *m, const double *q, const double
     }
 }
 
-double model2d_connector_stop_travel(const struct model2d *m, const double *q, const double *v,
+double model2d_connector_stop_travel(const struct model2d *m, const struct model2d_pose *p,
                                      double *sign, double *rate, double ra[2], double rb[2])
 {
     double ua[2], uda[2], ub[2], udb[2];
-    model2d_body_point_motion(q, v, MODEL2D_CAR, m->stop_ra, ua, uda, ra);
-    model2d_body_point_motion(q, v, MODEL2D_BOGIE, m->stop_rb, ub, udb, rb);
+    model2d_body_point_motion(p, MODEL2D_CAR, m->stop_ra, ua, uda, ra);
+    model2d_body_point_motion(p, MODEL2D_BOGIE, m->stop_rb, ub, udb, rb);
     double d = ua[0] - ub[0];
     *sign = d >= 0 ? 1.0 : -1.0;
     if (rate)
@@ -91,17 +91,20 @@ static double stop_push(const struct model2d *m, double e, double rate)
                          m->stop_c_ns_per_m * rate);
 }
 
-double model2d_connector_stop_force(const struct model2d *m, const double *q, const double *v)
+double model2d_connector_stop_force(const struct model2d *m, const struct model2d_pose *p,
+                                    double *travel)
 {
     double sign, rate, ra[2], rb[2];
-    double e = model2d_connector_stop_travel(m, q, v, &sign, &rate, ra, rb);
+    double e = model2d_connector_stop_travel(m, p, &sign, &rate, ra, rb);
+    if (travel)
+        *travel = e;
     return stop_push(m, e, rate);
 }
 
-static void stop_force(const struct model2d *m, const double *q, const double *v, double *f)
+static void stop_force(const struct model2d *m, const struct model2d_pose *p, double *f)
 {
     double sign, rate, ra[2], rb[2];
-    double e = model2d_connector_stop_travel(m, q, v, &sign, &rate, ra, rb);
+    double e = model2d_connector_stop_travel(m, p, &sign, &rate, ra, rb);
     double push = stop_push(m, e, rate);
     if (push == 0.0)
         return;
@@ -110,24 +113,23 @@ static void stop_force(const struct model2d *m, const double *q, const double *v
     model2d_body_add_force(f, MODEL2D_BOGIE, rb, -fy, 0);
 }
 
-void model2d_connector_forces(const struct model2d *m, const double *q, const double *v,
-                              double *f)
+void model2d_connector_forces(const struct model2d *m, const struct model2d_pose *p, double *f)
 {
-    springs_force(m, q, v, f);
-    stop_force(m, q, v, f);
+    springs_force(m, p, f);
+    stop_force(m, p, f);
 }
 
-double model2d_connector_energy(const struct model2d *m, const double *q, const double *v)
+double model2d_connector_energy(const struct model2d *m, const struct model2d_pose *p)
 {
     double e = 0;
     for (int i = 0; i < m->n_springs; i++) {
         const struct model2d_spring *s = &m->springs[i];
         struct spring_state st;
-        spring_state(s, q, v, &st);
+        spring_state(s, p, &st);
         for (int c = 0; c < 2; c++)
             e += (0.5 * s->k[c] * st.d[c] - s->f0[c]) * st.d[c];
     }
-    double sign, ra[2], rb[2], x = model2d_connector_stop_travel(m, q, v, &sign, NULL, ra, rb);
+    double sign, ra[2], rb[2], x = model2d_connector_stop_travel(m, p, &sign, NULL, ra, rb);
     if (m->stop_present && x > 0)
         e += 0.5 * m->stop_k_n_per_m * x * x + 0.25 * m->stop_k3_n_per_m3 * x * x * x * x;
     return e;

@@ -10,16 +10,17 @@
 
 /* Adds the forces of every spring-damper and of the bump stop to f (generalised forces
  * of the nq DOF). */
-void model2d_connector_forces(const struct model2d *m, const double *q, const double *v,
-                              double *f);
+void model2d_connector_forces(const struct model2d *m, const struct model2d_pose *p, double *f);
 /* Lateral travel of the car body over the bogie at the stop beyond the clearance (m;
  * > 0 in contact); *sign the side, *rate (may be NULL) its rate (m/s), ra, rb the
  * rotated lever arms of the stop's ends. */
-double model2d_connector_stop_travel(const struct model2d *m, const double *q, const double *v,
+double model2d_connector_stop_travel(const struct model2d *m, const struct model2d_pose *p,
                                      double *sign, double *rate, double ra[2], double rb[2]);
-/* The bump stop's force (N, >= 0; 0 when open or absent). */
-double model2d_connector_stop_force(const struct model2d *m, const double *q, const double *v);
+/* The bump stop's force (N, >= 0; 0 when open or absent); its travel beyond the
+ * clearance (as model2d_connector_stop_travel) into *travel (may be NULL). */
+double model2d_connector_stop_force(const struct model2d *m, const struct model2d_pose *p,
+                                    double *travel);
 /* Potential energy of the springs and the bump stop (J). */
-double model2d_connector_energy(const struct model2d *m, const double *q, const double *v);
+double model2d_connector_energy(const struct model2d *m, const struct model2d_pose *p);
 
 #endif

@@ -50,17 +50,18 @@ struct pair_kin {
     double sigma;
 };
 
-static void pair_kinematics(const struct model2d *m, int w, const double *q, const double *v,
+static void pair_kinematics(const struct model2d *m, int w, const struct model2d_pose *p,
                             struct pair_kin *k)
 {
+    const double *q = p->q, *v = p->v;
     int rail = MODEL2D_RAIL_L + w;
     double uw[2], ur[2];
     k->sigma = w == MODEL2D_LEFT ? 1.0 : -1.0;
-    model2d_body_point_motion(q, v, MODEL2D_WHEELSET, m->wheel_r[w], uw, k->vw, k->rw);
-    model2d_body_point_motion(q, v, rail, m->rail_r, ur, k->vr, k->rr);
+    model2d_body_point_motion(p, MODEL2D_WHEELSET, m->wheel_r[w], uw, k->vw, k->rw);
+    model2d_body_point_motion(p, rail, m->rail_r, ur, k->vr, k->rr);
     double phr = q[3 * rail + 2];
-    k->c = cos(phr);
-    k->s = sin(phr);
+    k->c = p->rot[rail][0];
+    k->s = p->rot[rail][1];
     double dy = k->sigma * m->table.offset_m + uw[0] - ur[0], dz = uw[1] - ur[1];
     k->dp[0] = k->c * dy + k->s * dz;
     k->dp[1] = -k->s * dy + k->c * dz;
@@ -216,6 +217,23 @@ static void zone_deltas(const struct model2d *m, const struct contact_geometry *
     }
 }
 
+/* Potential energy of one wheel's contact at geometry g and vertical approach dz: the
+ * Hertz potential of its loaded zones and the bristles' elastic energy (J). */
+static double wheel_energy(const struct model2d *m, const struct contact_geometry *g, double dz,
+                           const double *bristle)
+{
+    double e = 0;
+    for (int zone = 0; zone < MODEL2D_ZONES; zone++) {
+        double gap, dd[3];
+        double delta = zone_delta(m, zone_point(g, zone), dz, &gap, dd);
+        if (delta > 0)   /* integral of (delta/G)^{3/2} */
+            e += m->n_w * 0.4 * pow(delta, 2.5) / pow(m->hertz_G, 1.5);
+        if (m->friction)
+            e += m->n_w * 0.5 * m->friction_law.k_t_n_per_m * bristle[zone] * bristle[zone];
+    }
+    return e;
+}
+
 /* One contact point's levers and tangent (track axes) and its normal load. */
 struct point_load {
     double n, lw[2], lr[2], t[2], slip, delta, gap, angle;
@@ -234,14 +252,14 @@ struct point_load {
  * Tangential force: per zone, the bristle law at the zone's total normal load and
  * load-weighted slip; each point takes its share N_i / N of it along its own tangent,
  * at its contact point on each body (whose material velocities give the slip). */
-int model2d_contact_force(const struct model2d *m, int w, const double *q, const double *v,
+int model2d_contact_force(const struct model2d *m, int w, const struct model2d_pose *pose,
                           const double *bristle, double *f, double *zdot,
                           struct model2d_wheel *o)
 {
     struct pair_kin k;
     struct contact_geometry g;
     struct point_load pl[2];
-    pair_kinematics(m, w, q, v, &k);
+    pair_kinematics(m, w, pose, &k);
     int clamped = contact_table_lookup(&m->table, k.ds, k.dphi, &g);
     double fs = 0, fz = 0, mr = 0, tw[2] = {0, 0}, min_gap = INFINITY;
     double nz[MODEL2D_ZONES] = {0, 0}, sz[MODEL2D_ZONES] = {0, 0}, az[MODEL2D_ZONES] = {0, 0};
@@ -335,6 +353,7 @@ int model2d_contact_force(const struct model2d *m, int w, const double *q, const
         o->flange = nz[MODEL2D_FLANGE] > 0;
         o->clamped = clamped;
         o->derailed = derailment_reached(&m->derail, k.ds, k.dz);
+        o->energy_j = wheel_energy(m, &g, k.dz, bristle);
     }
     return clamped;
 }
@@ -346,37 +365,28 @@ void model2d_contact_release(struct model2d *m)
     profile_release(&m->rail_profile);
 }
 
-void model2d_contact_events(const struct model2d *m, const double *q, const double *v,
+void model2d_contact_events(const struct model2d *m, const struct model2d_pose *p,
                             double g[MODEL2D_CONTACTS])
 {
     for (int w = 0; w < MODEL2D_WHEELS; w++) {
         struct pair_kin k;
         struct contact_geometry geo;
-        pair_kinematics(m, w, q, v, &k);
+        pair_kinematics(m, w, p, &k);
         contact_table_lookup(&m->table, k.ds, k.dphi, &geo);
         zone_deltas(m, &geo, k.dz, g + MODEL2D_ZONES * w);
     }
 }
 
-double model2d_contact_energy(const struct model2d *m, const double *q, const double *v,
+double model2d_contact_energy(const struct model2d *m, const struct model2d_pose *p,
                               const double *z)
 {
     double e = 0;
     for (int w = 0; w < MODEL2D_WHEELS; w++) {
         struct pair_kin k;
         struct contact_geometry g;
-        pair_kinematics(m, w, q, v, &k);
+        pair_kinematics(m, w, p, &k);
         contact_table_lookup(&m->table, k.ds, k.dphi, &g);
-        for (int zone = 0; zone < MODEL2D_ZONES; zone++) {
-            double gap, dd[3];
-            double delta = zone_delta(m, zone_point(&g, zone), k.dz, &gap, dd);
-            if (delta > 0)   /* integral of (delta/G)^{3/2} */
-                e += m->n_w * 0.4 * pow(delta, 2.5) / pow(m->hertz_G, 1.5);
-            if (m->friction) {
-                double zb = z[MODEL2D_ZONES * w + zone];
-                e += m->n_w * 0.5 * m->friction_law.k_t_n_per_m * zb * zb;
-            }
-        }
+        e += wheel_energy(m, &g, k.dz, z + MODEL2D_ZONES * w);
     }
     return e;
 }

@@ -19,14 +19,14 @@ void model2d_contact_release(struct model2d *m);
 /* Contact forces of wheel w (both zones, the forces at the contact points): adds to f,
  * sets the bristle rates zdot[2] from the bristles bristle[2] and the wheel's outputs o
  * (may be NULL). Returns the table lookup's clamp bits (contact.h; 0 inside it). */
-int model2d_contact_force(const struct model2d *m, int w, const double *q, const double *v,
+int model2d_contact_force(const struct model2d *m, int w, const struct model2d_pose *pose,
                           const double *bristle, double *f, double *zdot,
                           struct model2d_wheel *o);
 /* Penetration of every zone, g[2 w + zone] (m; > 0 in contact). */
-void model2d_contact_events(const struct model2d *m, const double *q, const double *v,
+void model2d_contact_events(const struct model2d *m, const struct model2d_pose *p,
                             double g[MODEL2D_CONTACTS]);
 /* Hertz potential of the loaded zones and elastic energy of the bristles (J). */
-double model2d_contact_energy(const struct model2d *m, const double *q, const double *v,
+double model2d_contact_energy(const struct model2d *m, const struct model2d_pose *p,
                               const double *z);
 
 #endif

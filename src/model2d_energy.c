@@ -9,11 +9,17 @@
 
 double model2d_energy(const struct model2d *m, const double *y)
 {
-    const double *q = y, *v = y + m->nq, *z = y + 2 * m->nq;
+    struct model2d_pose p;
+    model2d_pose_init(&p, m, y, y + m->nq);
+    return model2d_energy_kinetic_gravity(m, y) + model2d_connector_energy(m, &p) +
+           model2d_contact_energy(m, &p, y + 2 * m->nq);
+}
+
+double model2d_energy_kinetic_gravity(const struct model2d *m, const double *y)
+{
+    const double *q = y, *v = y + m->nq;
     double e = 0;
     for (int i = 0; i < m->nq; i++)
         e += 0.5 * m->mass[i] * v[i] * v[i] + m->weight[i] * q[i];
-    e += model2d_connector_energy(m, q, v);
-    e += model2d_contact_energy(m, q, v, z);
     return e;
 }

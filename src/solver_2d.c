@@ -134,7 +134,7 @@ static void history_row(const struct model2d *m, FILE *fp, double t, const doubl
  * numerical solution has diverged (non-finite, beyond any physical displacement, off the
  * contact table without derailing, energy from nowhere). */
 static int check_state(struct run2d *r, double t, const double *y,
-                       const struct model2d_wheel wh[MODEL2D_WHEELS], int clamped)
+                       const struct model2d_wheel wh[MODEL2D_WHEELS], int clamped, double energy)
 {
     const struct model2d *m = &r->model;
     for (int i = 0; i < m->ny; i++)
@@ -167,10 +167,10 @@ static int check_state(struct run2d *r, double t, const double *y,
     if (r->n_samples > 0)
         r->work += 0.5 * (power + r->power_prev) * (t - r->t_prev);
     else
-        r->e0 = model2d_energy(m, y);
+        r->e0 = energy;
     r->power_prev = power;
     r->t_prev = t;
-    double gain = model2d_energy(m, y) - r->e0;
+    double gain = energy - r->e0;
     r->energy_scale = fmax(r->energy_scale, fmax(fabs(r->work), fabs(gain)));
     double excess = gain - r->work;
     if (excess > ENERGY_EXCESS_SHARE * r->energy_scale + ENERGY_EXCESS_FLOOR_J) {
@@ -184,9 +184,10 @@ static int check_state(struct run2d *r, double t, const double *y,
 static int sample2d(double t, const double *y, void *user)
 {
     struct run2d *r = user;
-    struct model2d_wheel wh[MODEL2D_WHEELS];
+    struct model2d_observation ob;
+    const struct model2d_wheel *wh = ob.wheels;
     struct indices_sample s[MODEL2D_WHEELS];
-    int clamped = model2d_eval(&r->model, t, y, NULL, wh);
+    int clamped = model2d_observe(&r->model, y, &ob);
     for (int w = 0; w < MODEL2D_WHEELS; w++) {
         s[w].q_n = wh[w].q_n;
         s[w].p_n = wh[w].p_n;
@@ -197,14 +198,11 @@ static int sample2d(double t, const double *y, void *user)
     indices_add(&r->ix, t, s);
     /* bump-stop impacts: the clearance closes between two samples (an impact of the car
      * body lasts ~0.1-0.4 s, hundreds of samples) */
-    double g[MODEL2D_EVENTS];
-    model2d_events(&r->model, y, g);
-    int closed = g[MODEL2D_CONTACTS] > 0;
+    int closed = ob.stop_travel_m > 0;
     r->stop_impacts += closed && !r->stop_closed;
     r->stop_closed = closed;
-    r->max_stop_force_n = fmax(r->max_stop_force_n,
-                               model2d_connector_stop_force(&r->model, y, y + r->model.nq));
-    int verdict = check_state(r, t, y, wh, clamped);
+    r->max_stop_force_n = fmax(r->max_stop_force_n, ob.stop_force_n);
+    int verdict = check_state(r, t, y, wh, clamped, ob.energy_j);
     if (r->hist_open && r->n_samples % r->hist_every == 0)
         history_row(&r->model, r->hist.fp, t, y, wh);
     r->n_samples++;

@@ -281,11 +281,13 @@ static void test_stop_law(void)
     y[3 * MODEL2D_CAR + MODEL2D_Y] = gap + e;
     v[3 * MODEL2D_CAR + MODEL2D_Y] = 0.2;
     double want = k * e + k3 * e * e * e + c * 0.2;
-    double f = model2d_connector_stop_force(&m, y, v);
+    struct model2d_pose ps;
+    model2d_pose_init(&ps, &m, y, v);
+    double f = model2d_connector_stop_force(&m, &ps, NULL);
     ok(isfinite(c) && c > 0 && fabs(f - want) < 1e-9 * want, "bump stop: closing at 0.2 m/s, "
        "5 mm in: F %.1f N = k e + k3 e^3 + c de/dt = %.1f N (c %.0f N s/m)", f, want, c);
     v[3 * MODEL2D_CAR + MODEL2D_Y] = -2.0;
-    f = model2d_connector_stop_force(&m, y, v);
+    f = model2d_connector_stop_force(&m, &ps, NULL);
     ok(f == 0, "bump stop: opening fast (2 m/s) it pushes nothing, never pulls (%g N)", f);
     model2d_release(&m);
     struct model2d_options opt = {.bump_stop = "none", .friction = 1, .dampers = 1};
@@ -294,7 +296,8 @@ static void test_stop_law(void)
     double g[MODEL2D_EVENTS];
     v[3 * MODEL2D_CAR + MODEL2D_Y] = 0.2;
     model2d_events(&m, y, g);
-    ok(model2d_connector_stop_force(&m, y, v) == 0 && g[MODEL2D_CONTACTS] < 0,
+    model2d_pose_init(&ps, &m, y, v);
+    ok(model2d_connector_stop_force(&m, &ps, NULL) == 0 && g[MODEL2D_CONTACTS] < 0,
        "bump stop none: no force and no impact event 5 mm past the clearance");
     model2d_release(&m);
 }
@@ -362,11 +365,13 @@ static void test_heights(const char *params)
        "bogie_cg_height_m %.3f m (+-0.5 mm)", params, z_bogie, h_bogie);
     double worst = 0;
     int worst_i = 0;
+    struct model2d_pose ps;
+    model2d_pose_init(&ps, &m, y, y + m.nq);
     for (int i = 0; i < m.n_springs; i++) {
         const struct model2d_spring *s = &m.springs[i];
         double ua[2], va[2], ra[2], ub[2], vb[2], rb[2];
-        model2d_body_point_motion(y, y + m.nq, s->a, s->ra, ua, va, ra);
-        model2d_body_point_motion(y, y + m.nq, s->b, s->rb, ub, vb, rb);
+        model2d_body_point_motion(&ps, s->a, s->ra, ua, va, ra);
+        model2d_body_point_motion(&ps, s->b, s->rb, ub, vb, rb);
         double d = hypot(ua[0] - ub[0], ua[1] - ub[1]);
         if (d > worst) {
             worst = d;
@@ -538,7 +543,9 @@ static void test_rolled_rail(void)
     const double *q = y, *v = y + m.nq, *z = y + 2 * m.nq;
     y[3 * MODEL2D_RAIL_L + MODEL2D_PHI] -= 0.002;
     memset(f, 0, sizeof f);
-    model2d_contact_force(&m, MODEL2D_LEFT, q, v, z, f, zdot, &o);
+    struct model2d_pose ps;
+    model2d_pose_init(&ps, &m, q, v);
+    model2d_contact_force(&m, MODEL2D_LEFT, &ps, z, f, zdot, &o);
     struct contact_geometry g;
     contact_table_lookup(&m.table, o.ds_m, o.dphi_rad, &g);
     /* the forces on the rail at each contact point: -N grad(delta) in the pair frame
@@ -592,20 +599,109 @@ static void test_contact_gradient(void)
     y[3 * MODEL2D_WHEELSET + MODEL2D_PHI] += 0.2e-3;
     double *q = y, *v = y + m.nq, *z = y + 2 * m.nq, worst = 0, fmax_ = 0;
     memset(f, 0, sizeof f);
+    struct model2d_pose ps;
+    model2d_pose_init(&ps, &m, q, v);
     for (int w = 0; w < MODEL2D_WHEELS; w++)
-        model2d_contact_force(&m, w, q, v, z + MODEL2D_ZONES * w, f, zdot, NULL);
+        model2d_contact_force(&m, w, &ps, z + MODEL2D_ZONES * w, f, zdot, NULL);
     for (int i = 0; i < m.nq; i++) {
         double h = 1e-8, s0 = y[i];
         y[i] = s0 + h;
-        double ep = model2d_contact_energy(&m, q, v, z);
+        model2d_pose_init(&ps, &m, q, v);
+        double ep = model2d_contact_energy(&m, &ps, z);
         y[i] = s0 - h;
-        double em = model2d_contact_energy(&m, q, v, z);
+        model2d_pose_init(&ps, &m, q, v);
+        double em = model2d_contact_energy(&m, &ps, z);
         y[i] = s0;
         worst = fmax(worst, fabs(f[i] + (ep - em) / (2 * h)));
         fmax_ = fmax(fmax_, fabs(f[i]));
     }
     ok(worst < 1e-6 * fmax_, "contact forces = -grad of the contact potential, rails rolled: "
        "worst %.2g of the largest %.3g", worst / fmax_, fmax_);
+    model2d_release(&m);
+}
+
+/* ---- the run's samples: model2d_observe against the full evaluation ----------------- */
+
+struct observe_trace {
+    const struct model2d *m;
+    long samples, mismatches, flange, stop_closed, lifted;
+};
+
+static int same_wheel(const struct model2d_wheel *a, const struct model2d_wheel *b)
+{
+    int same = a->ds_m == b->ds_m && a->dz_m == b->dz_m && a->dphi_rad == b->dphi_rad &&
+               a->q_n == b->q_n && a->p_n == b->p_n && a->lift_m == b->lift_m &&
+               a->lifted == b->lifted && a->sliding == b->sliding && a->flange == b->flange &&
+               a->clamped == b->clamped && a->derailed == b->derailed;
+    for (int z = 0; z < MODEL2D_ZONES; z++)
+        same &= a->delta_m[z] == b->delta_m[z] && a->angle_rad[z] == b->angle_rad[z] &&
+                a->normal_n[z] == b->normal_n[z] && a->tangential_n[z] == b->tangential_n[z] &&
+                a->slip_m_s[z] == b->slip_m_s[z] &&
+                a->bristle_rate_m_s[z] == b->bristle_rate_m_s[z];
+    return same;
+}
+
+static int observe_sample(double t, const double *y, void *user)
+{
+    struct observe_trace *tr = user;
+    const struct model2d *m = tr->m;
+    struct model2d_wheel w[MODEL2D_WHEELS];
+    struct model2d_observation ob;
+    struct model2d_pose ps;
+    double g[MODEL2D_EVENTS];
+    int clamped = model2d_eval(m, t, y, NULL, w);
+    model2d_events(m, y, g);
+    model2d_pose_init(&ps, m, y, y + m->nq);
+    double stop = model2d_connector_stop_force(m, &ps, NULL), energy = model2d_energy(m, y);
+    int same = model2d_observe(m, y, &ob) == clamped && ob.energy_j == energy &&
+               ob.stop_force_n == stop && ob.stop_travel_m == g[MODEL2D_CONTACTS];
+    for (int k = 0; k < MODEL2D_WHEELS; k++) {
+        same &= same_wheel(&w[k], &ob.wheels[k]);
+        tr->flange += w[k].flange;
+        tr->lifted += w[k].lifted;
+    }
+    tr->stop_closed += g[MODEL2D_CONTACTS] > 0;
+    tr->mismatches += !same;
+    tr->samples++;
+    return 0;
+}
+
+/* What the run samples (model2d_observe: the wheels' forces, the energy and the bump
+ * stop, without the springs' forces) is, to the last bit, what the full evaluation,
+ * model2d_energy, model2d_events and the stop force give, at every sample of a run
+ * that closes the stop, loads a flange and lifts a wheel. */
+static void test_observe(void)
+{
+    struct model2d m;
+    double y[MODEL2D_MAX_STATE];
+    if (load(&m, "models/crh-2d.params", NULL) != 0 || model2d_static_solve(&m, y, NULL) != 0) {
+        ok(0, "observe: model and equilibrium");
+        return;
+    }
+    /* car body 45 mm aside (10 mm into the 35 mm stop) and moving, wheelset 9 mm aside (flange) */
+    y[3 * MODEL2D_CAR + MODEL2D_Y] += 0.045;
+    y[m.nq + 3 * MODEL2D_CAR + MODEL2D_Y] = 0.3;
+    y[3 * MODEL2D_WHEELSET + MODEL2D_Y] += 0.009;
+    y[m.nq + 3 * MODEL2D_WHEELSET + MODEL2D_Z] = 0.05;
+    struct observe_trace tr = {.m = &m};
+    static int col_ptr[MODEL2D_MAX_STATE + 1], row_idx[MODEL2D_MAX_STATE * MODEL2D_MAX_STATE];
+    double at[MODEL2D_MAX_STATE], typ[MODEL2D_MAX_STATE];
+    int nnz;
+    model2d_pattern(&m, col_ptr, row_idx, &nnz);
+    model2d_scales(&m, 1e-8, at, typ);
+    struct integrator_system sys = {.n = m.ny, .n_q = m.nq, .rhs = rhs, .col_ptr = col_ptr,
+                                    .row_idx = row_idx, .nnz = nnz, .atol = at, .typical = typ,
+                                    .user = &m};
+    struct integrator_options o = {.t0 = 0, .t_end = 0.5, .rtol = 1e-6, .sample_dt_s = 5e-4,
+                                   .sample = observe_sample, .sample_user = &tr};
+    struct integrator_stats st;
+    int rc = integrator_cvode_run(&sys, &o, y, &st);
+    ok(rc == 0 && tr.samples == 1001 && tr.mismatches == 0,
+       "observe: the sampled wheels, energy and stop equal the full evaluation's at all %ld "
+       "samples (%ld differ)", tr.samples, tr.mismatches);
+    ok(tr.flange > 0 && tr.stop_closed > 0 && tr.lifted > 0,
+       "observe: the run covers flange contact (%ld), the closed stop (%ld), a lifted wheel (%ld)",
+       tr.flange, tr.stop_closed, tr.lifted);
     model2d_release(&m);
 }
 
@@ -624,5 +720,6 @@ int main(void)
     test_energy();
     test_rolled_rail();
     test_contact_gradient();
+    test_observe();
     return tap_done();
 }
