@@ -10,6 +10,7 @@
  * Every SUNDIALS call's flag goes through check(), which names the function. */
 #include "integrator.h"
 #include "error.h"
+#include "nvector_kernels.h"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -213,6 +214,10 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
         error_run("CVODE: N_VNew_Serial/SUNSparseMatrix failed");
         goto fail;
     }
+    /* the project's vector kernels: CVODE's clones of y inherit them (nvector_kernels.h) */
+    nvector_kernels_attach(y);
+    nvector_kernels_attach(ys);
+    nvector_kernels_attach(atol);
     memcpy(N_VGetArrayPointer(y), y0, sizeof(double) * (size_t)n);
     memcpy(N_VGetArrayPointer(atol), sys->atol, sizeof(double) * (size_t)n);
     ls = SUNLinSol_KLU(y, J, ctx);
