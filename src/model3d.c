@@ -273,7 +273,7 @@ int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3
     struct params p;
     int rc;
     memset(m, 0, sizeof *m);
-    if ((rc = read_params(kv, &p)) < 0)
+    if ((rc = read_params(kv, &p)) < 0 || (rc = track_fe_read(kv, &m->fe_params)) < 0)
         return rc;
     const char *name;
     kvfile_get_string(kv, "name", &name, 0);

@@ -19,7 +19,8 @@
  *           rail: no wave propagation along the rail, no coupling between the wheels
  *           through the rail, and the fastener spacing does not pass under the wheel (no
  *           parametric excitation). The slab is fixed to the ground (bolted).
- * The finite-element rails on discrete fasteners of DESIGN.md are not implemented.
+ * The finite-element rails on discrete fasteners of DESIGN.md (track_fe.h) are built
+ * and checked on their own but not yet coupled to the vehicle: not implemented here.
  *
  * Bodies: car body, two bogie frames, four wheelsets; each with lateral y (to the
  * LEFT), vertical z (UP), roll phi (about the forward x axis), pitch beta (about y)
@@ -94,6 +95,7 @@
 #include "irregularity.h"
 #include "kvfile.h"
 #include "record.h"
+#include "track_fe.h"
 
 enum { MODEL3D_CAR, MODEL3D_BOGIE_FRONT, MODEL3D_BOGIE_REAR, MODEL3D_WHEELSET_0,
        MODEL3D_BODIES = 7 };
@@ -143,6 +145,7 @@ struct model3d {
     /* lumped rail under each wheel (model2d.h's derivation): effective fasteners
      * lateral, vertical, in roll; the head top (contact point) from the centroid */
     double rail_fasteners[3], rail_head_m, rail_pad_half_spacing_m;
+    struct track_fe_params fe_params;       /* the keys of track = fe (track_fe.h) */
     /* secondary lateral bump stop, per bogie, a rubber stop beyond its clearance (as the
      * 2D model's): F = max(0, k e + k3 e^3 + c de/dt), pushing only; absent when
      * bump_stop = none */
