@@ -26,9 +26,7 @@ struct params {
     double r0, l_c, l_w, bp, hp, bs, hs, by, hy, h_b, h_c;
     double gauge, gauge_depth, back_to_back, tape_to_back, cant_inv, flange_zone_deg;
     double mu, n_ref, f11, f22, f23, v_lo, v_hi, kt_ratio, ct_ratio, hc_alpha;
-    double e_rail, nu_rail, rho, area, i_v, i_l, j_t, h_rail, w_foot, h_na;
-    double kfv, cfv, kfl, cfl, a_f;
-};
+};   /* the rail and fastener keys: track_fe_read (struct track_fe_params) */
 
 #define P(k, f) {k, offsetof(struct params, f), 1}
 #define P0(k, f) {k, offsetof(struct params, f), 0}
@@ -61,14 +59,6 @@ static const struct kvfile_number pkeys[] = {
     P("creep_f11_n", f11), P("creep_f22_n", f22), P0("creep_f23_n_m", f23),
     P("creep_blend_low_m_s", v_lo), P("creep_blend_high_m_s", v_hi),
     P("tangential_stiffness_ratio", kt_ratio), P0("bristle_damping_ratio", ct_ratio),
-    P("rail_youngs_modulus_pa", e_rail), P("rail_poisson_ratio", nu_rail),
-    P("rail_density_kg_per_m3", rho), P("rail_area_m2", area),
-    P("rail_inertia_vertical_m4", i_v), P("rail_inertia_lateral_m4", i_l),
-    P("rail_torsion_constant_m4", j_t), P("rail_height_m", h_rail),
-    P("rail_foot_width_m", w_foot), P("rail_neutral_axis_height_m", h_na),
-    P("fastener_vertical_stiffness_n_per_m", kfv), P0("fastener_vertical_damping_ns_per_m", cfv),
-    P("fastener_lateral_stiffness_n_per_m", kfl), P0("fastener_lateral_damping_ns_per_m", cfl),
-    P("fastener_spacing_m", a_f),
 };
 #undef P
 #undef P0
@@ -178,11 +168,11 @@ static void build_vehicle(struct model3d *m, const struct params *p)
  * of mass is the rail's centroid, h_rail - h_na below the head top where the wheel
  * loads it; the lateral fastener acts at the foot. On the rigid track the rail DOF
  * get a unit mass and no force (they stay at zero). */
-static void build_track(struct model3d *m, const struct params *p, double rail_semi_spacing_m)
+static void build_track(struct model3d *m, const struct track_fe_params *p, double rail_semi_spacing_m)
 {
-    double mass_per_m = p->rho * p->area, shear = p->e_rail / (2.0 * (1.0 + p->nu_rail));
-    double beta_l = pow(p->kfl / p->a_f / (4.0 * p->e_rail * p->i_l), 0.25);
-    double beta_v = pow(p->kfv / p->a_f / (4.0 * p->e_rail * p->i_v), 0.25);
+    double mass_per_m = p->rho * p->area, shear = p->e / (2.0 * (1.0 + p->nu));
+    double beta_l = pow(p->kfl / p->a_f / (4.0 * p->e * p->i_l), 0.25);
+    double beta_v = pow(p->kfv / p->a_f / (4.0 * p->e * p->i_v), 0.25);
     double alpha = sqrt(p->kfv * p->w_foot * p->w_foot / 12.0 / p->a_f / (shear * p->j_t));
     double n_l = 2.0 / (beta_l * p->a_f), n_v = 2.0 / (beta_v * p->a_f), n_t = 2.0 / (alpha * p->a_f);
     double d = p->w_foot / sqrt(12.0) * sqrt(n_t / n_v);
@@ -295,7 +285,7 @@ int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3
         model3d_release(m);
         return rc;
     }
-    build_track(m, &p, m->contact_semi_spacing_m - m->table.offset_m);
+    build_track(m, &m->fe_params, m->contact_semi_spacing_m - m->table.offset_m);
     m->static_wheel_load_n = NAN;
     return RQ_OK;
 }
