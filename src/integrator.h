@@ -46,6 +46,12 @@ struct integrator_options {
     double dt_s;                /* Zhai's fixed step */
     double sample_dt_s;
     long max_steps;
+    /* CVODE: the BDF order limit, 1 ... 5 (0: CVODE's 5). Orders 3-5 are not A-stable: an
+     * oscillatory mode whose damping ratio is below cos(alpha), alpha the order's
+     * stability angle (86.0, 73.4, 51.8 deg for orders 3, 4, 5), is amplified at some
+     * steps, so the error test holds the step where such a mode rings at about the
+     * tolerance; orders 1 and 2 damp every decaying mode at every step. */
+    int max_order;
     /* CVODE: restart the integration (CVodeReInit: order 1, a fresh step) at every root
      * of the system's event functions, so that no step spans the kink of a contact
      * opening or closing or of an impact (the BDF history across it is not smooth) */
@@ -58,6 +64,11 @@ struct integrator_stats {
     long steps, rhs_evals, jac_evals, lin_setups, newton_iters, newton_fails, error_fails;
     long root_events;
     int colours;                /* CVODE: columns groups of the FD Jacobian */
+    /* CVODE: KLU's factor entries (L + U + off-diagonal) of I - gamma J at t0 with AMD
+     * ([0]) and COLAMD ([1]), and the ordering used, the one with less fill (0 AMD,
+     * 1 COLAMD) */
+    long klu_fill[2];
+    int klu_ordering;
     double sample_dt_s;         /* the interval actually used */
 };
 

@@ -7,12 +7,14 @@
  * colour (greedy, in column order); one extra right-hand side per colour gives all
  * their columns: J(:, j) = (f(y + h_j e_j) - f(y)) / h_j with h_j = sqrt(eps)
  * max(|y_j|, typical_j), rounded so that y_j + h_j - y_j is exact.
+ * KLU's fill-reducing ordering is chosen by measured fill (choose_ordering).
  * Every SUNDIALS call's flag goes through check(), which names the function. */
 #include "integrator.h"
 #include "error.h"
 #include "nvector_kernels.h"
 
 #include <cvode/cvode.h>
+#include <klu.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -120,6 +122,65 @@ static int colour_columns(const struct integrator_system *s, int *colour)
     return n_colours;
 }
 
+/* KLU's fill-reducing ordering by measured fill: the iteration matrix I - gamma J at y0
+ * (J by cv_jac, gamma = ORDERING_GAMMA_S, a step of the size the runs take) is factored
+ * once with AMD and once with COLAMD, SUNDIALS' default; the one whose factors hold
+ * fewer entries (L + U + off-diagonal blocks) is used for the run, whose
+ * refactorisations keep the symbolic analysis. fill[0], fill[1]: AMD's, COLAMD's. */
+#define ORDERING_GAMMA_S 1e-3
+static int factor_fill(long n, SuiteSparse_long *cp, SuiteSparse_long *ri, double *a,
+                       int ordering, long *fill)
+{
+    klu_l_common common;
+    klu_l_defaults(&common);
+    common.ordering = ordering;
+    klu_l_symbolic *sym = klu_l_analyze(n, cp, ri, &common);
+    klu_l_numeric *num = sym ? klu_l_factor(cp, ri, a, sym, &common) : NULL;
+    int ok = num != NULL && common.status == KLU_OK;
+    *fill = ok ? (long)(num->lnz + num->unz + num->nzoff) : -1;
+    klu_l_free_numeric(&num, &common);
+    klu_l_free_symbolic(&sym, &common);
+    return ok ? RQ_OK : error_run("KLU: factoring the iteration matrix at t0 failed (status %d, "
+                                  "ordering %d)", (int)common.status, ordering);
+}
+
+static int choose_ordering(double t0, N_Vector y, struct cv_user *u, SUNMatrix J, long fill[2])
+{
+    const struct integrator_system *s = u->sys;
+    long n = s->n, rhs_calls = u->rhs_calls;
+    N_Vector f0 = N_VClone(y);
+    SuiteSparse_long *cp = malloc(sizeof *cp * (size_t)(n + 1)), *ri = malloc(sizeof *ri * (size_t)s->nnz);
+    double *a = malloc(sizeof *a * (size_t)s->nnz);
+    int rc = RQ_ERR_RUN;
+    if (!f0 || !cp || !ri || !a) {
+        error_run("out of memory");
+        goto done;
+    }
+    if (s->rhs(t0, N_VGetArrayPointer(y), N_VGetArrayPointer(f0), s->user) != 0 ||
+        cv_jac(t0, y, f0, J, u, NULL, NULL, NULL) != 0) {
+        error_run("CVODE: the right-hand side failed at t0");
+        goto done;
+    }
+    const double *j = SUNSparseMatrix_Data(J);
+    for (long c = 0; c <= n; c++)
+        cp[c] = s->col_ptr[c];
+    for (long c = 0; c < n; c++)
+        for (int k = s->col_ptr[c]; k < s->col_ptr[c + 1]; k++) {
+            ri[k] = s->row_idx[k];
+            a[k] = (s->row_idx[k] == c ? 1.0 : 0.0) - ORDERING_GAMMA_S * j[k];
+        }
+    if ((rc = factor_fill(n, cp, ri, a, 0, &fill[0])) == RQ_OK)
+        rc = factor_fill(n, cp, ri, a, 1, &fill[1]);
+done:
+    u->rhs_calls = rhs_calls;       /* the choice is not the run's work */
+    if (f0)
+        N_VDestroy(f0);
+    free(cp);
+    free(ri);
+    free(a);
+    return rc;
+}
+
 /* Samples due in (last, t]: from the dense output. */
 static int emit_samples(void *mem, const struct integrator_options *opt, double t, long *k,
                         N_Vector ys, int n_total)
@@ -176,6 +237,8 @@ static int cv_setup(void *mem, const struct integrator_system *sys,
               "CVodeSetMaxNumSteps") < 0 ||
         check(CVodeSetStopTime(mem, opt->t_end), "CVodeSetStopTime") < 0)
         return RQ_ERR_RUN;
+    if (opt->max_order > 0 && check(CVodeSetMaxOrd(mem, opt->max_order), "CVodeSetMaxOrd") < 0)
+        return RQ_ERR_RUN;
     if (opt->max_step_s > 0 && check(CVodeSetMaxStep(mem, opt->max_step_s), "CVodeSetMaxStep") < 0)
         return RQ_ERR_RUN;
     if (sys->n_roots > 0 && check(CVodeRootInit(mem, sys->n_roots, cv_roots), "CVodeRootInit") < 0)
@@ -226,6 +289,11 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
         error_run("CVODE: SUNLinSol_KLU/CVodeCreate failed");
         goto fail;
     }
+    if (choose_ordering(opt->t0, y, &u, J, st->klu_fill) < 0)
+        goto fail;
+    st->klu_ordering = st->klu_fill[0] <= st->klu_fill[1] ? 0 : 1;
+    if (check(SUNLinSol_KLUSetOrdering(ls, st->klu_ordering), "SUNLinSol_KLUSetOrdering") < 0)
+        goto fail;
     if (cv_setup(mem, sys, opt, y, atol, &u, J, ls) < 0)
         goto fail;
     long k = 0, n_samples = (long)floor((opt->t_end - opt->t0) / opt->sample_dt_s + 1e-9) + 1;

@@ -27,6 +27,7 @@ const struct peaks_column peaks_columns[] = {
     NUM(stop_impacts), NUM(max_stop_force_kn),
     NUM(motion_s), TEXT(window),
     NUM(max_hp), NUM(t_max_hp_s),
+    TIMING(klu_fill_amd), TIMING(klu_fill_colamd),
 };
 const int peaks_column_count = (int)(sizeof peaks_columns / sizeof peaks_columns[0]);
 

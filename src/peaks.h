@@ -50,6 +50,10 @@ struct peaks {
     char window[16];
     /* wheelset lateral force over the static wheel load |Q_0 - Q_1| / Pbar (indices.h) */
     double max_hp, t_max_hp_s;
+    /* CVODE's linear solver (added after max_hp): KLU's factor entries of the iteration
+     * matrix at t0 with the AMD and the COLAMD ordering; the run uses the smaller
+     * (integrator.h). Solver effort, omitted from queue results like the timing. */
+    double klu_fill_amd, klu_fill_colamd;
 };
 
 /* All numbers NaN, strings empty, status "ok". */

@@ -3,7 +3,8 @@
  * Job keys read here (besides the common ones of job.h):
  *   params        parameter file (default models/crh-2d.params)
  *   integrator    cvode (default) | zhai
- *   rtol, atol    CVODE tolerances (default 1e-6, 1e-8 m for displacements)
+ *   rtol, atol    CVODE tolerances (default 1e-6, 5e-8 m for displacements)
+ *   max_order     CVODE's BDF order limit 1 ... 5 (default 2: A-stable; integrator.h)
  *   dt_s          Zhai's fixed step (default 1e-5 s)
  *   sample_dt_s   interval of the index samples (default 5e-4 s)
  *   history_dt_s  interval of the --history rows (default 5e-3 s)
@@ -211,9 +212,24 @@ static int sample2d(double t, const double *y, void *user)
 
 /* ---- job keys ---------------------------------------------------------------------- */
 
+/* BDF order limit: 2. The wheelset's bounce and roll on the rail pads (64 and 67 Hz,
+ * damping ratio 0.12-0.14) and its lateral mode on the bristles (29 Hz, 0.019) lie
+ * outside the stability sectors of orders 4-5 and 3 (integrator.h); at orders up to 5
+ * the step stayed at 2.2-2.5 ms whatever the motion's amplitude, rtol or atol, the
+ * error estimate led by the wheelset's roll and bounce, and a looser atol only let
+ * the ringing grow (max Q/P +54 % at atol 1e-6). A-stable BDF2 damps them: the step
+ * follows the tolerance (tests/test_solve2d.c). */
+#define MAX_ORDER_DEFAULT 2
+/* Displacement tolerance: 5e-8 m. With BDF2 against rtol 1e-9 / atol 1e-11 (El Centro 0.05
+ * and 0.35 g, Kobe Kakogawa 0.25 g, sine:5:1 0.2 g) max Q/P, its 0.05 s value and
+ * Delta P / Pbar stay within 0.6 %; at 1e-7 m Delta P / Pbar of El Centro 0.05 g was 1.1 %
+ * off. */
+#define ATOL_DEFAULT_M 5e-8
+
 struct keys2d {
     const char *integrator;
     double rtol, atol, dt_s, sample_dt_s, history_dt_s, tail_s;
+    long max_order;
     struct model2d_options opt;
 };
 
@@ -221,9 +237,9 @@ static int read_keys(struct job *job, struct keys2d *k)
 {
     struct kvfile *kv = &job->keys;
     int rc;
-    *k = (struct keys2d){.integrator = "cvode", .rtol = 1e-6, .atol = 1e-8, .dt_s = 1e-5,
+    *k = (struct keys2d){.integrator = "cvode", .rtol = 1e-6, .atol = ATOL_DEFAULT_M, .dt_s = 1e-5,
                          .sample_dt_s = 5e-4, .history_dt_s = 5e-3, .tail_s = 0,
-                         .opt = {.friction = 1, .dampers = 1}};
+                         .max_order = MAX_ORDER_DEFAULT, .opt = {.friction = 1, .dampers = 1}};
     if ((rc = kvfile_get_string(kv, "integrator", &k->integrator, 0)) < 0)
         return rc;
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))
@@ -237,6 +253,11 @@ static int read_keys(struct job *job, struct keys2d *k)
         return rc;
     if (k->tail_s < 0)
         return error_input(kv->path, kvfile_find(kv, "tail_s")->line, "tail_s must be >= 0");
+    if ((rc = kvfile_get_long(kv, "max_order", &k->max_order, 0)) < 0)
+        return rc;
+    if (k->max_order < 1 || k->max_order > 5)
+        return error_input(kv->path, kvfile_find(kv, "max_order")->line,
+                           "max_order = %ld: expected 1 ... 5", k->max_order);
     if ((rc = kvfile_get_string(kv, "slab", &k->opt.slab, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "tread", &k->opt.tread, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.wheel_profile, 0)) < 0 ||
@@ -276,7 +297,8 @@ static int integrate(struct run2d *r, const struct keys2d *k, double t_end, doub
     };
     struct integrator_options o = {
         .t0 = 0, .t_end = t_end, .rtol = k->rtol, .dt_s = k->dt_s, .sample_dt_s = k->sample_dt_s,
-        .max_step_s = solver_keys_max_step(m->ground), .sample = sample2d, .sample_user = r,
+        .max_step_s = solver_keys_max_step(m->ground), .max_order = (int)k->max_order,
+        .sample = sample2d, .sample_user = r,
     };
     if (!strcmp(k->integrator, "zhai"))
         return integrator_zhai_run(&sys, &o, y, st);
@@ -333,6 +355,8 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
     out->steps = (double)st.steps;
     out->rhs_evals = (double)st.rhs_evals;
     out->jac_evals = (double)st.jac_evals;
+    out->klu_fill_amd = st.klu_fill[0] > 0 ? (double)st.klu_fill[0] : NAN;     /* NaN: Zhai */
+    out->klu_fill_colamd = st.klu_fill[1] > 0 ? (double)st.klu_fill[1] : NAN;
     if (rc == SOLVE2D_DIVERGED)
         rc = error_run("%s (%s integrator%s)", r.diverged, k.integrator,
                        strcmp(k.integrator, "zhai") ? "" : ": try a smaller dt_s");

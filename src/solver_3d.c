@@ -464,6 +464,8 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     out->steps = (double)st.steps;
     out->rhs_evals = (double)st.rhs_evals;
     out->jac_evals = (double)st.jac_evals;
+    out->klu_fill_amd = st.klu_fill[0] > 0 ? (double)st.klu_fill[0] : NAN;     /* NaN: Zhai */
+    out->klu_fill_colamd = st.klu_fill[1] > 0 ? (double)st.klu_fill[1] : NAN;
     if (rc == SOLVE3D_DIVERGED) {
         snprintf(out->status, sizeof out->status, "%s", "diverged");
         rc = r->wheel_stop < 0

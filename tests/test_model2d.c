@@ -699,6 +699,11 @@ static void test_observe(void)
     ok(rc == 0 && tr.samples == 1001 && tr.mismatches == 0,
        "observe: the sampled wheels, energy and stop equal the full evaluation's at all %ld "
        "samples (%ld differ)", tr.samples, tr.mismatches);
+    long n = m.ny, *fill = st.klu_fill;
+    ok(fill[0] >= n && fill[0] <= n * n && fill[1] >= n && fill[1] <= n * n &&
+       st.klu_ordering == (fill[0] <= fill[1] ? 0 : 1),
+       "KLU: factor entries with AMD %ld, COLAMD %ld (between n = %ld and n^2); the run uses %s, "
+       "the smaller", fill[0], fill[1], n, st.klu_ordering ? "COLAMD" : "AMD");
     ok(tr.flange > 0 && tr.stop_closed > 0 && tr.lifted > 0,
        "observe: the run covers flange contact (%ld), the closed stop (%ld), a lifted wheel (%ld)",
        tr.flange, tr.stop_closed, tr.lifted);

@@ -338,6 +338,35 @@ static void test_integrators(const char *record, const char *duration, const cha
        what, cv6, zhai, 100 * fabs(cv6 - zhai) / zhai);
     ok(fabs(cv6 - cv8) < 0.005 * cv8, "V6 %s at 0.1 g: max Q/P rtol 1e-6 %.6f, rtol 1e-8 %.6f: %.3f %% apart",
        what, cv6, cv8, 100 * fabs(cv6 - cv8) / cv8);
+    double tight = solve_qp(record, duration, "rtol=1e-9", "atol=1e-11", NULL);
+    ok(fabs(cv6 - tight) < 0.01 * tight, "V6 %s at 0.1 g: max Q/P at the default tolerances (BDF2, "
+       "rtol 1e-6, atol 5e-8 m) %.6f, at rtol 1e-9 / atol 1e-11 %.6f: %.3f %% apart", what, cv6, tight,
+       100 * fabs(cv6 - tight) / tight);
+}
+
+/* The step follows the tolerance at BDF order 2: ten times the atol, fewer than 0.6 times
+ * the steps (El Centro, first 8 s at 0.05 g). At order 5 the wheelset's bounce and roll
+ * on the pads (64-67 Hz, damping ratio 0.12-0.14, outside the order's stability sector)
+ * rang at about the tolerance and held the step at 2.2-2.5 ms whatever the atol
+ * (solver_2d.c): its counts are printed beside. */
+static void test_step_follows_tolerance(void)
+{
+    const char *w[] = {"model=2d", "record=records/elcentro-1940-ns.rec", "duration_s=8", "pga_g=0.05",
+                       NULL, NULL};
+    static const char *const orders[] = {"max_order=2", "max_order=5"}, *atols[] = {"atol=1e-8", "atol=1e-7"};
+    double steps[2][2] = {{NAN, NAN}, {NAN, NAN}};
+    for (int o = 0; o < 2; o++)
+        for (int a = 0; a < 2; a++) {
+            struct peaks p;
+            w[4] = orders[o];
+            w[5] = atols[a];
+            if (solve_peaks(6, w, &p) == 0)
+                steps[o][a] = p.steps;
+        }
+    tap_diag("steps at atol 1e-8 / 1e-7: BDF2 %.0f / %.0f, BDF5 %.0f / %.0f", steps[0][0], steps[0][1],
+             steps[1][0], steps[1][1]);
+    ok(steps[0][1] < 0.6 * steps[0][0], "BDF2: ten times the atol takes %.2f times the steps (< 0.6)",
+       steps[0][1] / steps[0][0]);
 }
 
 int main(void)
@@ -349,7 +378,10 @@ int main(void)
     test_integrators("record=sine:5:2", NULL, "sine:5:2");
     const char *shared = getenv("RQ_SHARED");
     if (shared && *shared)
+    {
         test_integrators("record=records/elcentro-1940-ns.rec", "duration_s=10", "El Centro (first 10 s)");
+        test_step_follows_tolerance();
+    }
     else
         tap_diag("../shared/records absent: V5/V6 on El Centro skipped (sine:5:2 above)");
     return tap_done();

@@ -1,9 +1,11 @@
 /* bench_solve2d.c — one 30 s El Centro run of the 2D model (crh-2d) at 0.05 g.
- * Goals: <= 0.2 s CPU on one core and <= 16 MB peak RSS (getrusage). Prints CVODE's
- * steps, right-hand-side and Jacobian evaluations, and beside it Zhai's explicit
- * reference at the largest step (of a ladder 400, 300, 200, 150, 100, 75, 50 ... us) whose max Q/P is
- * within 1 % of a tight CVODE solution (rtol 1e-9), with its CPU time.
- * Each figure is the best of 3 runs (CPU time varies with the machine's load). */
+ * Goals: <= 0.06 s CPU on one core and <= 16 MB peak RSS (getrusage) at the default
+ * tolerances; >= 5x less CPU than Zhai's explicit reference at the largest step (of a
+ * ladder 400, 300, 200, 150, 100, 75, 50 ... us) whose max Q/P is within 1 % of a
+ * tight CVODE solution (rtol 1e-9), measured side by side in this run. Prints CVODE's
+ * steps, right-hand-side and Jacobian evaluations, KLU's fill with both orderings, and
+ * the same run at BDF order 5 (the wheelset's ringing, solver_2d.c) beside it.
+ * Each CPU figure is the best of 3 runs (CPU time varies with the machine's load). */
 #include "error.h"
 #include "job.h"
 #include "peaks.h"
@@ -67,15 +69,24 @@ int main(void)
         printf("bench_solve2d: the CVODE run failed\n");
         return 1;
     }
-    printf("CVODE BDF + KLU, rtol 1e-6: %.3f s CPU (goal <= 0.2 s), peak RSS %.1f MB (goal <= 16 MB)\n",
-           t_cv, rss);
+    printf("CVODE BDF2 + KLU, default tolerances: %.3f s CPU (goal <= 0.06 s: %s), peak RSS %.1f MB "
+           "(goal <= 16 MB: %s)\n", t_cv, t_cv <= 0.06 ? "met" : "NOT met", rss,
+           rss <= 16 ? "met" : "NOT met");
     printf("  steps %.0f, right-hand sides %.0f (incl. finite-difference columns), Jacobians %.0f, "
-           "max Q/P %.5f\n", p.steps, p.rhs_evals, p.jac_evals, p.max_qp);
+           "max Q/P %.5f; KLU fill AMD %.0f, COLAMD %.0f\n", p.steps, p.rhs_evals, p.jac_evals,
+           p.max_qp, p.klu_fill_amd, p.klu_fill_colamd);
+    struct peaks p5;
+    base[4] = "max_order=5";
+    base[5] = "atol=1e-8";
+    double t_5 = solve(6, base, 1, &p5);
+    printf("  BDF order 5, atol 1e-8 (the former default): %.3f s CPU, steps %.0f, max Q/P %.5f\n", t_5,
+           p5.steps, p5.max_qp);
     base[4] = "rtol=1e-9";
     base[5] = "atol=1e-11";
     double t_ref = solve(6, base, 1, &ref);
-    printf("  reference rtol 1e-9: max Q/P %.5f (%.3f s CPU); rtol 1e-6 is %.3f %% off\n", ref.max_qp,
-           t_ref, 100 * fabs(p.max_qp - ref.max_qp) / ref.max_qp);
+    printf("  reference rtol 1e-9: max Q/P %.5f (%.3f s CPU); the default is %.3f %% off, order 5 "
+           "%.3f %%\n", ref.max_qp, t_ref, 100 * fabs(p.max_qp - ref.max_qp) / ref.max_qp,
+           100 * fabs(p5.max_qp - ref.max_qp) / ref.max_qp);
     char dt[32];
     base[4] = "integrator=zhai";
     base[5] = dt;
@@ -96,8 +107,9 @@ int main(void)
         printf("Zhai explicit, dt %.3g s (largest on the ladder within 1 %%): %.3f s CPU, "
                "steps %.0f = right-hand sides, max Q/P %.5f (%.3f %% off)\n",
                h, t, z.steps, z.max_qp, 100 * err);
-        printf("  side by side: CVODE %.3f s / %.0f steps  vs  Zhai %.3f s / %.0f steps (%.1fx)\n",
-               t_cv, p.steps, t, z.steps, t / t_cv);
+        printf("  side by side: CVODE %.3f s / %.0f steps  vs  Zhai %.3f s / %.0f steps: CVODE %.1fx "
+               "less CPU (goal >= 5x: %s), max Q/P %.3f %% apart\n", t_cv, p.steps, t, z.steps,
+               t / t_cv, t / t_cv >= 5 ? "met" : "NOT met", 100 * fabs(p.max_qp - z.max_qp) / z.max_qp);
         return 0;
     }
     printf("Zhai explicit: no step on the ladder agreed within 1 %%\n");

@@ -1,8 +1,9 @@
 /* bench_solve3d.c — the 3D model's cost: one 27 s State A run (the paper's run length) at
  * 300 km/h on the class-6 irregular track (seed 1, +-4 mm) under the 0.1 g five-cycle 2 Hz
- * sine, on the lumped track. Goals: <= 5 s CPU on one core (so a Table 6 campaign of 12
- * jobs takes well under a minute on two cores) and <= 32 MB peak RSS. Prints CVODE's
- * steps, right-hand-side and Jacobian evaluations. Best of 2 runs. */
+ * sine, on the lumped track. Goals: <= 1 s CPU on one core (so a Table 6 campaign of 12
+ * jobs takes seconds on two cores) and <= 32 MB peak RSS. Prints CVODE's steps,
+ * right-hand-side and Jacobian evaluations and KLU's fill with both orderings (the run
+ * uses the smaller). Best of 2 runs. */
 #include "job.h"
 #include "peaks.h"
 #include "solver.h"
@@ -40,9 +41,11 @@ int main(void)
     }
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
-    printf("solve3d: 27 s State A at 300 km/h (102 states): %.2f s CPU (goal <= 5 s), "
-           "peak RSS %.1f MB (goal <= 32 MB); CVODE %.0f steps, %.0f rhs, %.0f Jacobians; "
-           "max Q/P %.3f\n", best, (double)ru.ru_maxrss / 1024.0, p.steps, p.rhs_evals,
-           p.jac_evals, p.max_qp);
+    double rss = (double)ru.ru_maxrss / 1024.0;
+    printf("solve3d: 27 s State A at 300 km/h, lumped track (102 states): %.2f s CPU (goal <= 1 s: "
+           "%s), peak RSS %.1f MB (goal <= 32 MB: %s); CVODE %.0f steps, %.0f rhs, %.0f Jacobians; "
+           "KLU fill AMD %.0f, COLAMD %.0f; max Q/P %.4f\n", best, best <= 1 ? "met" : "NOT met", rss,
+           rss <= 32 ? "met" : "NOT met", p.steps, p.rhs_evals, p.jac_evals, p.klu_fill_amd,
+           p.klu_fill_colamd, p.max_qp);
     return 0;
 }
