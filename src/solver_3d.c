@@ -16,7 +16,8 @@
  *   irregularity_ramp_m  fade-in length of the irregularity (default 20 m)
  *   track_length_m       run length when duration_s is not given (B without record)
  *   track                rigid | lumped (default: the params file's)
- *   integrator           cvode (default) | zhai;   rtol, atol, dt_s as solver_2d.c
+ *   integrator           cvode (default) | zhai;   rtol, atol, dt_s as solver_2d.c (atol
+ *                        default 3e-8 m on the vehicle, RAIL_ATOL_FACTOR times it on the rails)
  *   sample_dt_s          interval of the index samples (default 5e-4 s)
  *   history_dt_s         interval of the --history rows (default 5e-3 s)
  *   creep, dampers       on | off
@@ -211,13 +212,25 @@ static int sample3d(double t, const double *y, void *user)
 
 /* ---- keys ------------------------------------------------------------------------------ */
 
+/* Tolerances per state kind (convergence: tests/test_model3d.c). The rails' sections
+ * under the wheels (the lumped track's, displacements and velocities) take
+ * RAIL_ATOL_FACTOR times model3d_scales' tolerances: at 300 km/h on the +-4 mm track their
+ * vertical motion on the pads led the error estimate (every limiting state a rail's
+ * vertical velocity or displacement), while 3e-7 m of rail height is 3e-3 of the wheel's
+ * Hertz approach at the static load (~0.1 mm), 0.5 % of P. The vehicle's displacements
+ * take 3e-8 m. State A, 6 s of the 2 Hz sine at 0.1 g: 14,285 steps against 37,400 at
+ * 1e-8 m on every state, max Q/P, its 0.05 s value and Delta P / Pbar within 0.7 % of
+ * rtol 1e-7 / atol 1e-9. */
+#define ATOL_DEFAULT_M 3e-8
+#define RAIL_ATOL_FACTOR 10.0
+
 static int read_keys(struct job *job, struct keys3d *k)
 {
     struct kvfile *kv = &job->keys;
     int rc;
     *k = (struct keys3d){.integrator = "cvode", .params = "models/crh-3d.params",
                          .irr_params = "models/irregularity-class6.params",
-                         .rtol = 1e-6, .atol = 1e-8, .dt_s = 1e-5, .sample_dt_s = 5e-4,
+                         .rtol = 1e-6, .atol = ATOL_DEFAULT_M, .dt_s = 1e-5, .sample_dt_s = 5e-4,
                          .history_dt_s = 5e-3, .irr_scale = 1.0, .irr_ramp_m = 20.0,
                          .track_length_m = NAN, .irr_peak_mm = NAN, .events = 1, .opt = {.dampers = 1, .creep = 1}};
     const char *state = job->state ? job->state : "";
@@ -342,6 +355,10 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
     int nnz;
     model3d_pattern(col_ptr, row_idx, &nnz);
     model3d_scales(k->atol, atol, typical);
+    for (int i = MODEL3D_VEHICLE_DOF; i < MODEL3D_NQ; i++) {
+        atol[i] *= RAIL_ATOL_FACTOR;
+        atol[MODEL3D_NQ + i] *= RAIL_ATOL_FACTOR;
+    }
     struct integrator_system sys = {
         .n = MODEL3D_NY, .n_q = MODEL3D_NQ, .rhs = rhs3d, .col_ptr = col_ptr, .row_idx = row_idx,
         .n_roots = k->events ? MODEL3D_EVENTS : 0, .roots = roots3d,

@@ -879,6 +879,25 @@ static void test_convergence(void)
     }
 }
 
+/* The default tolerances per state kind (solver_3d.c: 3e-8 m on the vehicle, ten times
+ * that on the rails) on the lumped track at 300 km/h against rtol 1e-7 / atol 1e-9: the
+ * indices within 1 %. */
+static void test_tolerance_kinds(void)
+{
+    struct peaks a, b;
+    int rc = solve(&a, "state=A", "speed_kmh=300", "seed=1", "record=sine:5:2", "pga_g=0.1",
+                   "duration_s=2", "irregularity_peak_mm=4", "track=lumped", NULL);
+    rc |= solve(&b, "state=A", "speed_kmh=300", "seed=1", "record=sine:5:2", "pga_g=0.1",
+                "duration_s=2", "irregularity_peak_mm=4", "track=lumped", "rtol=1e-7", "atol=1e-9", NULL);
+    double d_raw = fabs(a.max_qp / b.max_qp - 1), d_005 = fabs(a.max_qp_005 / b.max_qp_005 - 1);
+    double d_unl = fabs(a.max_unloading / b.max_unloading - 1);
+    ok(rc == 0 && d_raw < 0.01 && d_005 < 0.01 && d_unl < 0.01,
+       "lumped track, 300 km/h, 0.1 g, default tolerances per state kind against rtol 1e-7 / atol "
+       "1e-9: max Q/P %.4f / %.4f (%.2f %%), 0.05 s rule %.4f / %.4f (%.2f %%), Delta P / Pbar "
+       "%.4f / %.4f (%.2f %%); %.0f / %.0f steps", a.max_qp, b.max_qp, 100 * d_raw, a.max_qp_005,
+       b.max_qp_005, 100 * d_005, a.max_unloading, b.max_unloading, 100 * d_unl, a.steps, b.steps);
+}
+
 /* The two integrators on the same irregular-track earthquake run. */
 static void test_integrators(void)
 {
@@ -912,6 +931,7 @@ int main(void)
     test_superposition();
     test_integrators();
     test_convergence();
+    test_tolerance_kinds();
     test_against_2d();
     return tap_done();
 }
