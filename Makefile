@@ -130,6 +130,19 @@ paper3d: deps
 	$(BUILD)/railquake plan jobs/paper3d.campaign
 	$(BUILD)/railquake run paper3d; status=$$?; $(BUILD)/railquake reduce paper3d && exit $$status
 
+# Running-safety limit curves (jobs/limitcurve.campaign: the five-cycle sine at 15
+# frequencies over 0.3-3 Hz, both 2D parameter sets, the ladder up to a 25 mm lift, then
+# --refine of every crossing of Q/P 0.2, 0.8, dP/P 0.6 and lift 25 mm to 4 %) into
+# results/limitcurve/{limitcurve.csv,fig_limitcurve.svg,report.html}. Runs beyond the
+# model's range fail and leave their levels out (--keep-going); the target then fails.
+LIMITCURVE_LIMITS = --qp-limits 0.2,0.8 --unloading-limits 0.6 --lift-limits 25
+limitcurve: deps
+	$(MAKE) all
+	$(BUILD)/railquake plan jobs/limitcurve.campaign
+	$(BUILD)/railquake run limitcurve; status=$$?; \
+	$(BUILD)/railquake reduce limitcurve $(LIMITCURVE_LIMITS) --refine --refine-tol 4% \
+	  --refine-bases max_qp,max_unloading,max_lift_mm --keep-going && exit $$status
+
 install: $(BUILD)/railquake
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/railquake \
 	  $(DESTDIR)$(PREFIX)/share/man/man1
@@ -140,5 +153,6 @@ install: $(BUILD)/railquake
 clean:
 	rm -rf build build-asan build-fuzz
 
-.PHONY: all tests check asan fuzz fuzz-build bench deps test demo paper paper3d fragility install clean
+.PHONY: all tests check asan fuzz fuzz-build bench deps test demo paper paper3d fragility limitcurve \
+        install clean
 .DELETE_ON_ERROR:

@@ -11,6 +11,8 @@
 #include "figure.h"
 #include "fragility_figure.h"
 #include "fragility_table.h"
+#include "limitcurve.h"
+#include "limitcurve_report.h"
 #include "reduce.h"
 #include "refine.h"
 #include "report.h"
@@ -31,6 +33,7 @@ static const char reduce_usage[] =
     "                        [--basis B] [--lift-limits MM,...]\n"
     "                        [--at-probability P] [--bootstrap N]\n"
     "                        [--refine [-j N] [--retries N] [--timeout S]]\n"
+    "                        [--refine-tol GAL|P%] [--refine-bases B,...] [--keep-going]\n"
     "\n"
     "Reduces the job results of campaign NAME (results/NAME/jobs/*.csv, with the keys of\n"
     "jobs/NAME/queue/*/ID.job) into results/NAME/:\n"
@@ -44,6 +47,10 @@ static const char reduce_usage[] =
     "                     fragility (median theta, dispersion beta) fitted by maximum\n"
     "                     likelihood to the stripe counts over the motions, in PGA, PGV\n"
     "                     and SI, with a 95 % band and the IM at --at-probability\n"
+    "  limitcurve.csv     when the campaign has sine:CYCLES:FREQ records: per parameter\n"
+    "                     set, basis (the headline Q/P basis, max_unloading, max_lift_mm)\n"
+    "                     and limit, the sine amplitude (gal, g; displacement mm) first\n"
+    "                     reaching the limit against frequency and period\n"
     "  report.html        the thresholds beside the published ones, figures (SVG, gnuplot)\n"
     "DIR is a campaign directory jobs/NAME (as for 'run') or a results directory holding\n"
     "jobs/. The results root is $RAILQUAKE_RESULTS, else results/.\n"
@@ -65,6 +72,13 @@ static const char reduce_usage[] =
     "                            crossing), run through the campaign's queue (as 'run'\n"
     "                            does, -j N at a time; --retries, --timeout as for\n"
     "                            'run'), until the levels around it are <= 0.1 gal apart\n"
+    "  --refine-tol GAL|P%       the bracket width --refine stops at: in gal (default\n"
+    "                            0.1), or P per cent of the bracket's upper level\n"
+    "  --refine-bases B,...      the bases whose crossings --refine narrows (default\n"
+    "                            max_qp,max_unloading: the headline basis and dP/P; e.g.\n"
+    "                            max_qp,max_unloading,max_lift_mm for limit curves)\n"
+    "  --keep-going              a refinement job that fails (a strong motion beyond the\n"
+    "                            model) leaves its level out instead of stopping --refine\n"
     "Exit: 0 ok, 1 a write or gnuplot failed, 2 bad input (a malformed result file is\n"
     "named FILE:LINE, and nothing is written).\n";
 
@@ -215,18 +229,49 @@ struct reduce_options {
     const char *target;
     struct threshold_limits lim;
     int refine;
+    double refine_tol_gal;          /* 0: REFINE_TOL_GAL */
+    double refine_tol_rel;          /* > 0: a fraction of the upper level instead */
+    enum threshold_index refine_ix[THRESHOLD_NINDEX];
+    size_t refine_nix;              /* 0: lim's bases */
+    int keep_going;
     struct spool_options spool;     /* for --refine */
     struct fragility_options frag;
 };
 
 enum { OPT_QP_LIMITS = CLI_LONG, OPT_UNLOADING_LIMITS, OPT_REFINE, OPT_AT_PROBABILITY,
-       OPT_BOOTSTRAP, OPT_LIFT_LIMITS, OPT_BASIS };
+       OPT_BOOTSTRAP, OPT_LIFT_LIMITS, OPT_BASIS, OPT_REFINE_TOL, OPT_REFINE_BASES,
+       OPT_KEEP_GOING };
 
 static const struct cli_option reduce_options[] = {
     {"qp-limits", OPT_QP_LIMITS, "L,..."}, {"unloading-limits", OPT_UNLOADING_LIMITS, "L,..."},
     {"refine", OPT_REFINE, NULL}, {"at-probability", OPT_AT_PROBABILITY, "P"},
     {"bootstrap", OPT_BOOTSTRAP, "N"}, {"lift-limits", OPT_LIFT_LIMITS, "MM,..."},
-    {"basis", OPT_BASIS, "B"}, SPOOL_CLI_RUN, SPOOL_CLI_ATTEMPT, {0}};
+    {"basis", OPT_BASIS, "B"}, {"refine-tol", OPT_REFINE_TOL, "GAL"},
+    {"refine-bases", OPT_REFINE_BASES, "B,..."}, {"keep-going", OPT_KEEP_GOING, NULL},
+    SPOOL_CLI_RUN, SPOOL_CLI_ATTEMPT, {0}};
+
+/* "max_qp,max_lift_mm": each basis once. */
+static int parse_bases(const struct cli *c, const char *arg, struct reduce_options *ro)
+{
+    char buf[256];
+    if (strlen(arg) >= sizeof buf)
+        return cli_error(c, "--refine-bases: too long");
+    memcpy(buf, arg, strlen(arg) + 1);
+    ro->refine_nix = 0;
+    for (char *save = NULL, *w = strtok_r(buf, ",", &save); w; w = strtok_r(NULL, ",", &save)) {
+        enum threshold_index b = THRESHOLD_QP;
+        int rc = cli_check(c, threshold_parse_basis(w, "--refine-bases", &b));
+        if (rc < 0)
+            return rc;
+        for (size_t k = 0; k < ro->refine_nix; k++)
+            if (ro->refine_ix[k] == b)
+                return cli_error(c, "--refine-bases: %s given twice", w);
+        ro->refine_ix[ro->refine_nix++] = b;
+    }
+    if (ro->refine_nix == 0)
+        return cli_error(c, "--refine-bases: no basis");
+    return RQ_OK;
+}
 
 static int reduce_option(const struct cli *c, int opt, const char *arg, struct reduce_options *ro)
 {
@@ -240,6 +285,24 @@ static int reduce_option(const struct cli *c, int opt, const char *arg, struct r
                                                    &ro->lim.nunloading));
     case OPT_REFINE:
         ro->refine = 1;
+        return RQ_OK;
+    case OPT_REFINE_TOL: {
+        size_t len = strlen(arg);
+        if (len == 0 || arg[len - 1] != '%')
+            return cli_number(c, opt, arg, 1e-3, 1e4, &ro->refine_tol_gal);
+        char pct[64];
+        if (len >= sizeof pct)
+            return cli_error(c, "--refine-tol: '%s' is too long", arg);
+        memcpy(pct, arg, len - 1);
+        pct[len - 1] = '\0';
+        rc = cli_number(c, opt, pct, 0.01, 50, &ro->refine_tol_rel);
+        ro->refine_tol_rel /= 100;
+        return rc;
+    }
+    case OPT_REFINE_BASES:
+        return parse_bases(c, arg, ro);
+    case OPT_KEEP_GOING:
+        ro->keep_going = 1;
         return RQ_OK;
     case OPT_LIFT_LIMITS:
         return cli_check(c, threshold_parse_limits(arg, "--lift-limits", ro->lim.lift_mm,
@@ -277,6 +340,10 @@ static int parse_args(int argc, char **argv, struct reduce_options *ro)
     spool_options_init(&ro->spool);
     ro->target = NULL;
     ro->refine = 0;
+    ro->refine_tol_gal = 0;
+    ro->refine_tol_rel = 0;
+    ro->refine_nix = 0;
+    ro->keep_going = 0;
     fragility_options_default(&ro->frag);
     cli_init(&c, "reduce", reduce_usage, reduce_options, argc, argv);
     while (rc >= 0 && (opt = cli_next(&c, &arg)) > CLI_HELP)
@@ -303,13 +370,25 @@ int cmd_reduce(int argc, char **argv)
         return rc;      /* CLI_HELP, or the error */
     struct threshold_limits lim = ro.lim;
     if (ro.refine) {
-        struct refine_target rt = {paths.campaign, paths.jobs, paths.queue};
+        struct refine_target rt = {paths.campaign, paths.jobs, paths.queue, ro.refine_tol_gal,
+                                   ro.refine_tol_rel, ro.keep_going};
+        struct threshold_limits rlim = lim;
+        if (ro.refine_nix) {
+            memcpy(rlim.ix, ro.refine_ix, sizeof rlim.ix);
+            rlim.nix = ro.refine_nix;
+        }
         size_t extra = 0;
-        rc = refine_run(&rt, &lim, &ro.spool, &extra);
+        rc = refine_run(&rt, &rlim, &ro.spool, &extra);
         if (rc < 0)
             return rc;
-        printf("refine %s: %zu extra job%s; every bracketed crossing within %.1f gal\n",
-               paths.name, extra, extra == 1 ? "" : "s", REFINE_TOL_GAL);
+        if (ro.refine_tol_rel > 0)
+            printf("refine %s: %zu extra job%s; every bracketed crossing within %.4g %% of its "
+                   "upper level\n", paths.name, extra, extra == 1 ? "" : "s",
+                   100 * ro.refine_tol_rel);
+        else
+            printf("refine %s: %zu extra job%s; every bracketed crossing within %.4g gal\n",
+                   paths.name, extra, extra == 1 ? "" : "s",
+                   ro.refine_tol_gal > 0 ? ro.refine_tol_gal : REFINE_TOL_GAL);
     }
 
     struct reduce_set set = {0};
@@ -317,11 +396,17 @@ int cmd_reduce(int argc, char **argv)
     struct threshold_limits lim_bases;
     struct superposition sp = {0};
     struct fragility_table frag = {0};
+    struct threshold_table lct = {0};
+    struct threshold_limits lim_lc;
+    struct limitcurve lc = {0};
+    struct limitcurve_figure lfig;
+    struct textfile_out lc_out = {0};
     struct figure_set fig;
     struct fragility_figure ffig;
     struct textfile_out out[OUT_COUNT];
     memset(&fig, 0, sizeof fig);
     memset(&ffig, 0, sizeof ffig);
+    memset(&lfig, 0, sizeof lfig);
     memset(out, 0, sizeof out);
     rc = reduce_collect(&set, paths.jobs, paths.queue);
     if (rc < 0)
@@ -340,6 +425,11 @@ int cmd_reduce(int argc, char **argv)
         rc = superposition_compute(&sp, &set);
     if (rc == RQ_OK)
         rc = fragility_table_compute(&frag, &set, &lim, &ro.frag);
+    limitcurve_limits(&lim, &lim_lc);
+    if (rc == RQ_OK)
+        rc = threshold_compute(&lct, &set, &lim_lc);
+    if (rc == RQ_OK)
+        rc = limitcurve_compute(&lc, &lct);
     if (rc < 0)
         goto done;
 
@@ -349,9 +439,17 @@ int cmd_reduce(int argc, char **argv)
         if (rc == RQ_OK)
             rc = textfile_open(&out[k], path);
     }
+    if (rc == RQ_OK && lc.count) {
+        char path[4200];
+        rc = pathf(path, sizeof path, "%s/limitcurve.csv", paths.out);
+        if (rc == RQ_OK)
+            rc = textfile_open(&lc_out, path);
+    }
     if (rc < 0)
         goto done;
     reduce_write_peaks(&set, out[OUT_PEAKS].fp);
+    if (lc.count)
+        limitcurve_write_csv(&lc, lc_out.fp);
     threshold_write_csv(&thr, out[OUT_THRESHOLDS].fp);
     threshold_write_csv_rows(&bases, out[OUT_THRESHOLDS].fp);
     superposition_write_csv(&sp, out[OUT_SUPERPOSITION].fp);
@@ -361,10 +459,13 @@ int cmd_reduce(int argc, char **argv)
                      &lim);
     if (rc == RQ_OK)
         rc = fragility_figure_draw(&ffig, paths.out, &frag, lim.ix[0]);
+    if (rc == RQ_OK)
+        rc = limitcurve_report_draw(&lfig, paths.out, &lc);
     if (rc < 0)
         goto done;
     struct report_sure_input sure = {&set, &thr, &bases, &lim, &frag, &ffig};
-    struct report_input in = {paths.name, paths.jobs, &set, &thr, &sp, &fig, &lim, &sure};
+    struct report_input in = {paths.name, paths.jobs, &set, &thr, &sp, &fig, &lim, &sure,
+                              &lc, &lfig};
     report_write_html(out[OUT_REPORT].fp, &in);
 
     for (int k = 0; k < OUT_REPORT && rc == RQ_OK; k++)
@@ -373,15 +474,26 @@ int cmd_reduce(int argc, char **argv)
         rc = figure_commit(&fig);
     if (rc == RQ_OK)
         rc = fragility_figure_commit(&ffig);
+    if (rc == RQ_OK && lc.count)
+        rc = textfile_commit(&lc_out);
+    if (rc == RQ_OK)
+        rc = limitcurve_report_commit(&lfig);
     if (rc == RQ_OK)
         rc = textfile_commit(&out[OUT_REPORT]);
     if (rc == RQ_OK)
         summary(&paths, &set, &thr, &sp, &fig);
+    if (rc == RQ_OK && lc.count)
+        printf("wrote %s/limitcurve.csv: %zu points, %zu parameter set%s%s\n", paths.out, lc.count,
+               lc.sets, lc.sets == 1 ? "" : "s", lfig.drawn ? ", fig_limitcurve.svg" : "");
 done:
     for (int k = 0; k < OUT_COUNT; k++)
         textfile_abort(&out[k]); /* no-op for committed ones */
     figure_abort(&fig);
     fragility_figure_abort(&ffig);
+    textfile_abort(&lc_out);
+    limitcurve_report_abort(&lfig);
+    limitcurve_release(&lc);
+    threshold_release(&lct);
     fragility_table_release(&frag);
     superposition_release(&sp);
     threshold_release(&bases);

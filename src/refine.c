@@ -12,6 +12,8 @@
 /* The jobs of one round, and the spooler's source over them. */
 struct round {
     struct queue *q;
+    int keep_going;         /* a failed job leaves its level out instead of stopping */
+    size_t failed;          /* levels left out (keep_going) */
     char (*id)[17];
     size_t count, alloc, next;
 };
@@ -100,6 +102,10 @@ static int add_mid(struct round *r, const char *template, double mid_gal, const 
     if (rc < 0 || round_has(r, job.id))
         goto done;
     int where = queue_where(r->q, job.id);
+    if (where == QUEUE_FAILED && r->keep_going) {
+        r->failed++;
+        goto done;
+    }
     if (where == QUEUE_FAILED || where == QUEUE_STALE) {
         rc = error_run("refinement job %s of %s is in %s/; see 'railquake status %s'", job.id,
                        template, queue_state_names[where], campaign);
@@ -139,7 +145,7 @@ done:
 
 /* REFINE_SECTIONS - 1 jobs inside every bracket wider than the tolerance. */
 static int plan_round(struct round *r, const struct reduce_set *s, const struct threshold_table *t,
-                      const char *campaign)
+                      const char *campaign, double tol_gal, double tol_rel)
 {
     for (size_t i = 0; i < t->count; i++) {
         const struct threshold_row *row = &t->rows[i];
@@ -147,7 +153,7 @@ static int plan_round(struct round *r, const struct reduce_set *s, const struct 
         if (row->governing || (st != THRESHOLD_REACHED && st != THRESHOLD_AT_LOWEST))
             continue;
         double lo = st == THRESHOLD_REACHED ? row->c.lower_gal : 0.0, hi = row->c.upper_gal;
-        if (hi - lo <= REFINE_TOL_GAL)
+        if (hi - lo <= (tol_rel > 0 ? tol_rel * hi : tol_gal))
             continue;
         char path[QUEUE_PATH_MAX];
         int found = 0;
@@ -182,10 +188,15 @@ static int run_round(struct round *r, struct journal *jr, const struct spool_opt
         return rc;
     if (res.stopped)
         return error_run("refine: interrupted; the extra jobs are back in pending/");
-    for (size_t i = 0; i < r->count; i++)
-        if (!queue_has_result(r->q, r->id[i]))
+    for (size_t i = 0; i < r->count; i++) {
+        if (queue_has_result(r->q, r->id[i]))
+            continue;
+        if (!r->keep_going || queue_where(r->q, r->id[i]) != QUEUE_FAILED)
             return error_run("refine: extra job %s did not finish; see 'railquake status %s'",
                              r->id[i], r->q->name);
+        error_warn("refine: extra job %s failed: its level is left out ('railquake status %s')",
+                   r->id[i], r->q->name);
+    }
     return RQ_OK;
 }
 
@@ -199,6 +210,7 @@ int refine_run(const struct refine_target *t, const struct threshold_limits *lim
     int journal_opened = 0;
     *extra_jobs = 0;
     memset(&r, 0, sizeof r);
+    r.keep_going = t->keep_going;
     int rc = queue_open(&q, t->campaign, 0);
     if (rc < 0)
         return rc;
@@ -226,7 +238,8 @@ int refine_run(const struct refine_target *t, const struct threshold_limits *lim
         if (rc == RQ_OK)
             rc = threshold_compute(&tt, &s, lim);
         if (rc == RQ_OK)
-            rc = plan_round(&r, &s, &tt, q.name);
+            rc = plan_round(&r, &s, &tt, q.name, t->tol_gal > 0 ? t->tol_gal : REFINE_TOL_GAL,
+                            t->tol_rel);
         threshold_release(&tt);
         reduce_release(&s);
         if (rc < 0 || r.count == 0)

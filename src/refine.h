@@ -1,6 +1,7 @@
 /* refine.h — reduce --refine: narrow the PGA bracket of every State C crossing with
  * extra solver runs through the campaign's queue and the spooler, down to
- * REFINE_TOL_GAL.
+ * REFINE_TOL_GAL (or the target's tol_gal: 'reduce --refine-tol'). The crossings
+ * refined are those of the bases lim tabulates (lim->ix: 'reduce --refine-bases').
  *
  * The threshold is the LOWEST PGA at which the index reaches the limit, and near it the
  * curve need not be monotonic (El Centro on crh-2d: max Q/P 0.1818 at 0.135 g, 0.1542 at
@@ -18,7 +19,9 @@
  * (queue_add) and run under the campaign lock with spool_run, N at a time; the next
  * round sees their results. Rounds end when every bracket is narrow enough (10 gal
  * levels take 4 rounds of 3 jobs) or after REFINE_MAX_ROUNDS. A job that fails stops
- * the refinement (RQ_ERR_RUN; 'railquake status NAME' shows why). The extra jobs stay
+ * the refinement (RQ_ERR_RUN; 'railquake status NAME' shows why), unless keep_going
+ * ('reduce --keep-going': strong motions where the model fails): its level is then left
+ * out, never run again by a later round, and the bracket narrows on the levels that ran. The extra jobs stay
  * in the queue, done: running again reuses them; 'plan --prune' moves them to stale/,
  * and reduce then leaves them out. */
 #ifndef RQ_REFINE_H
@@ -35,6 +38,9 @@ struct refine_target {
     const char *campaign;       /* jobs/NAME, as queue_open takes it */
     const char *results_jobs;   /* results/NAME/jobs: must be the queue's results */
     const char *queue_dir;      /* jobs/NAME/queue */
+    double tol_gal;             /* bracket width to reach; 0: REFINE_TOL_GAL ... */
+    double tol_rel;             /* ... or, when > 0, this fraction of its upper level */
+    int keep_going;             /* 1: a failed job's level is left out, the rounds go on */
 };
 
 /* Runs the rounds; *extra_jobs counts the jobs added. */

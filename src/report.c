@@ -657,6 +657,8 @@ void report_write_html(FILE *fp, const struct report_input *in)
     section_superposition(fp, in);
     if (in->sure)
         report_sure_write(fp, in->sure);
+    if (in->lc && in->lc_fig)
+        limitcurve_report_write_html(fp, in->lc, in->lc_fig);
     section_notes(fp);
     fputs("</body>\n</html>\n", fp);
 }

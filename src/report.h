@@ -10,6 +10,7 @@
 #define RQ_REPORT_H
 
 #include "figure.h"
+#include "limitcurve_report.h"
 #include "report_sure.h"
 #include "reduce.h"
 #include "superposition.h"
@@ -36,6 +37,8 @@ struct report_input {
     const struct figure_set *fig;
     const struct threshold_limits *lim;
     const struct report_sure_input *sure;   /* bases and fragility (NULL: not shown) */
+    const struct limitcurve *lc;            /* limit curves (NULL or empty: not shown) */
+    const struct limitcurve_figure *lc_fig;
 };
 
 /* Helpers shared with report_sure.c: HTML-escaped text; a number or an em dash when it
