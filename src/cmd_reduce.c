@@ -30,10 +30,9 @@
 
 static const char reduce_usage[] =
     "usage: railquake reduce NAME|DIR [--qp-limits L,...] [--unloading-limits L,...]\n"
-    "                        [--basis B] [--lift-limits MM,...]\n"
-    "                        [--at-probability P] [--bootstrap N]\n"
-    "                        [--refine [-j N] [--retries N] [--timeout S]]\n"
-    "                        [--refine-tol GAL|P%] [--refine-bases B,...] [--keep-going]\n"
+    "                        [--basis B] [--lift-limits MM,...] [--at-probability P]\n"
+    "                        [--bootstrap N] [--refine [-j N] [--retries N] [--timeout S]\n"
+    "                        [--refine-tol GAL|P%] [--refine-bases B,...] [--keep-going]]\n"
     "\n"
     "Reduces the job results of campaign NAME (results/NAME/jobs/*.csv, with the keys of\n"
     "jobs/NAME/queue/*/ID.job) into results/NAME/:\n"

@@ -101,6 +101,25 @@ static int write_script(FILE *gp, const struct fragility_figure *f, const char *
     return RQ_OK;
 }
 
+struct draw_ctx {
+    struct fragility_figure *f;
+    const struct fragility_table *t;
+    enum threshold_index basis;
+    double xmax;
+};
+
+static int draw_data(FILE *fp, void *ctx)
+{
+    struct draw_ctx *d = ctx;
+    return write_data(fp, d->t, d->basis, &d->xmax);
+}
+
+static void draw_script(FILE *fp, const char *dat_path, void *ctx)
+{
+    struct draw_ctx *d = ctx;
+    write_script(fp, d->f, dat_path, d->t, d->basis, d->xmax);
+}
+
 int fragility_figure_draw(struct fragility_figure *f, const char *out_dir,
                           const struct fragility_table *t, enum threshold_index basis)
 {
@@ -108,51 +127,19 @@ int fragility_figure_draw(struct fragility_figure *f, const char *out_dir,
     snprintf(f->path, sizeof f->path, "%s/%s", out_dir, FRAGILITY_FIGURE_FILE);
     snprintf(f->tmp, sizeof f->tmp, "%s/.%s.tmp.%ld", out_dir, FRAGILITY_FIGURE_FILE,
              (long)getpid());
-    char gnuplot[4096], dir[4096], dat_path[4200], gp_path[4200];
+    char gnuplot[4096];
     if (plot_find_gnuplot(gnuplot, sizeof gnuplot) != 0) {
         snprintf(f->note, sizeof f->note, "not drawn: gnuplot was not found when the report was made");
         return RQ_OK;
     }
-    const char *tmp = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/rq-fragility.XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    if (!mkdtemp(dir))
-        return error_run("cannot create a scratch directory %s: %s", dir, strerror(errno));
-    snprintf(dat_path, sizeof dat_path, "%s/fragility.dat", dir);
-    snprintf(gp_path, sizeof gp_path, "%s/fragility.gp", dir);
-    int rc = RQ_OK;
-    double xmax = 0;
-    FILE *dat = fopen(dat_path, "w");
-    if (!dat) {
-        rc = error_run("cannot create %s: %s", dat_path, strerror(errno));
-        goto done;
-    }
-    int n = write_data(dat, t, basis, &xmax);
-    if (ferror(dat) | (fclose(dat) != 0)) {
-        rc = error_run("cannot write %s", dat_path);
-        goto done;
-    }
-    if (n == 0) {
+    struct draw_ctx d = {f, t, basis, 0};
+    struct plot_io io = {draw_data, draw_script, &d};
+    int n = 0, rc = plot_draw(gnuplot, "fragility", &io, &n);
+    if (rc == RQ_OK && n == 0)
         snprintf(f->note, sizeof f->note, "no fragility of %s at 0.20 could be fitted (too few "
                  "motions, or their outcomes do not overlap)", threshold_index_name(basis));
-        goto done;
-    }
-    FILE *gp = fopen(gp_path, "w");
-    if (!gp) {
-        rc = error_run("cannot create %s: %s", gp_path, strerror(errno));
-        goto done;
-    }
-    write_script(gp, f, dat_path, t, basis, xmax);
-    if (ferror(gp) | (fclose(gp) != 0)) {
-        rc = error_run("cannot write %s", gp_path);
-        goto done;
-    }
-    rc = plot_run(gnuplot, gp_path, dir);
-    if (rc == RQ_OK)
+    else if (rc == RQ_OK)
         f->drawn = 1;
-done:
-    unlink(dat_path);
-    unlink(gp_path);
-    rmdir(dir);
     if (rc < 0)
         fragility_figure_abort(f);
     return rc;
@@ -160,18 +147,10 @@ done:
 
 int fragility_figure_commit(struct fragility_figure *f)
 {
-    if (!f->drawn) {
-        unlink(f->path); /* no stale figure from an earlier reduce */
-        return RQ_OK;
-    }
-    if (rename(f->tmp, f->path) != 0)
-        return error_run("cannot rename %s to %s: %s", f->tmp, f->path, strerror(errno));
-    f->drawn = 2;
-    return textfile_sync_dir(f->path);
+    return plot_svg_commit(&f->drawn, f->tmp, f->path);
 }
 
 void fragility_figure_abort(struct fragility_figure *f)
 {
-    if (f->tmp[0] && f->drawn != 2)
-        unlink(f->tmp);
+    plot_svg_abort(f->drawn, f->tmp);
 }

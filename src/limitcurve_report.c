@@ -156,6 +156,26 @@ static void write_script(FILE *gp, const struct limitcurve_figure *f, const char
     fputs("unset multiplot\n", gp);
 }
 
+struct draw_ctx {
+    struct limitcurve_figure *f;
+    const struct limitcurve *lc;
+    struct curve *cv;
+    size_t n;
+    double tmin, tmax;
+};
+
+static int draw_data(FILE *fp, void *ctx)
+{
+    struct draw_ctx *d = ctx;
+    return write_data(fp, d->lc, d->cv, d->n, &d->tmin, &d->tmax);
+}
+
+static void draw_script(FILE *fp, const char *dat_path, void *ctx)
+{
+    struct draw_ctx *d = ctx;
+    write_script(fp, d->f, dat_path, d->lc, d->cv, d->n, d->tmin, d->tmax);
+}
+
 int limitcurve_report_draw(struct limitcurve_figure *f, const char *out_dir,
                            const struct limitcurve *lc)
 {
@@ -167,7 +187,7 @@ int limitcurve_report_draw(struct limitcurve_figure *f, const char *out_dir,
         snprintf(f->note, sizeof f->note, "no sine:CYCLES:FREQ motion in the campaign");
         return RQ_OK;
     }
-    char gnuplot[4096], dir[4096], dat_path[4200], gp_path[4200];
+    char gnuplot[4096];
     if (plot_find_gnuplot(gnuplot, sizeof gnuplot) != 0) {
         snprintf(f->note, sizeof f->note, "not drawn: gnuplot was not found when the report was made");
         return RQ_OK;
@@ -175,49 +195,14 @@ int limitcurve_report_draw(struct limitcurve_figure *f, const char *out_dir,
     struct curve *cv = malloc(lc->count * sizeof *cv);
     if (!cv)
         return error_run("out of memory drawing the limit curves");
-    size_t n = find_curves(lc, cv);
-    const char *tmp = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/rq-limitcurve.XXXXXX", tmp && *tmp ? tmp : "/tmp");
-    if (!mkdtemp(dir)) {
-        free(cv);
-        return error_run("cannot create a scratch directory %s: %s", dir, strerror(errno));
-    }
-    snprintf(dat_path, sizeof dat_path, "%s/limitcurve.dat", dir);
-    snprintf(gp_path, sizeof gp_path, "%s/limitcurve.gp", dir);
-    int rc = RQ_OK;
-    FILE *gp = NULL, *dat = fopen(dat_path, "w");
-    if (!dat) {
-        rc = error_run("cannot create %s: %s", dat_path, strerror(errno));
-        goto done;
-    }
-    double tmin = 0, tmax = 0;
-    int drawn = write_data(dat, lc, cv, n, &tmin, &tmax);
-    if (ferror(dat) | (fclose(dat) != 0)) {
-        rc = error_run("cannot write %s", dat_path);
-        goto done;
-    }
-    if (drawn == 0) {
-        snprintf(f->note, sizeof f->note, "no limit was reached at any frequency");
-        goto done;
-    }
-    gp = fopen(gp_path, "w");
-    if (!gp) {
-        rc = error_run("cannot create %s: %s", gp_path, strerror(errno));
-        goto done;
-    }
-    write_script(gp, f, dat_path, lc, cv, n, tmin, tmax);
-    if (ferror(gp) | (fclose(gp) != 0)) {
-        rc = error_run("cannot write %s", gp_path);
-        goto done;
-    }
-    rc = plot_run(gnuplot, gp_path, dir);
-    if (rc == RQ_OK)
-        f->drawn = 1;
-done:
+    struct draw_ctx d = {f, lc, cv, find_curves(lc, cv), 0, 0};
+    struct plot_io io = {draw_data, draw_script, &d};
+    int drawn = 0, rc = plot_draw(gnuplot, "limitcurve", &io, &drawn);
     free(cv);
-    unlink(dat_path);
-    unlink(gp_path);
-    rmdir(dir);
+    if (rc == RQ_OK && drawn == 0)
+        snprintf(f->note, sizeof f->note, "no limit was reached at any frequency");
+    else if (rc == RQ_OK)
+        f->drawn = 1;
     if (rc < 0)
         limitcurve_report_abort(f);
     return rc;
@@ -225,20 +210,12 @@ done:
 
 int limitcurve_report_commit(struct limitcurve_figure *f)
 {
-    if (!f->drawn) {
-        unlink(f->path); /* no stale figure from an earlier reduce */
-        return RQ_OK;
-    }
-    if (rename(f->tmp, f->path) != 0)
-        return error_run("cannot rename %s to %s: %s", f->tmp, f->path, strerror(errno));
-    f->drawn = 2;
-    return textfile_sync_dir(f->path);
+    return plot_svg_commit(&f->drawn, f->tmp, f->path);
 }
 
 void limitcurve_report_abort(struct limitcurve_figure *f)
 {
-    if (f->tmp[0] && f->drawn != 2)
-        unlink(f->tmp);
+    plot_svg_abort(f->drawn, f->tmp);
 }
 
 /* One table row per curve: its lowest amplitude, at which period, and the

@@ -1,6 +1,7 @@
 /* plot.c — run gnuplot on a script, fork + execve done once (plot.h). */
 #include "plot.h"
 #include "error.h"
+#include "textfile.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -127,4 +128,62 @@ int plot_run(const char *gnuplot, const char *script, const char *home)
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
         return error_run("%s failed (exit %d) on %s", gnuplot, WEXITSTATUS(status), script);
     return RQ_OK;
+}
+
+int plot_svg_commit(int *drawn, const char *tmp, const char *path)
+{
+    if (!*drawn) {
+        unlink(path); /* no stale figure from an earlier reduce */
+        return RQ_OK;
+    }
+    if (rename(tmp, path) != 0)
+        return error_run("cannot rename %s to %s: %s", tmp, path, strerror(errno));
+    *drawn = 2;
+    return textfile_sync_dir(path);
+}
+
+void plot_svg_abort(int drawn, const char *tmp)
+{
+    if (tmp[0] && drawn != 2)
+        unlink(tmp);
+}
+
+int plot_draw(const char *gnuplot, const char *stem, const struct plot_io *io, int *curves)
+{
+    char dir[4096], dat_path[4200], gp_path[4200];
+    const char *tmp = getenv("TMPDIR");
+    *curves = 0;
+    snprintf(dir, sizeof dir, "%s/rq-%s.XXXXXX", tmp && *tmp ? tmp : "/tmp", stem);
+    if (!mkdtemp(dir))
+        return error_run("cannot create a scratch directory %s: %s", dir, strerror(errno));
+    snprintf(dat_path, sizeof dat_path, "%s/%s.dat", dir, stem);
+    snprintf(gp_path, sizeof gp_path, "%s/%s.gp", dir, stem);
+    int rc = RQ_OK;
+    FILE *gp = NULL, *dat = fopen(dat_path, "w");
+    if (!dat) {
+        rc = error_run("cannot create %s: %s", dat_path, strerror(errno));
+        goto done;
+    }
+    *curves = io->data(dat, io->ctx);
+    if (ferror(dat) | (fclose(dat) != 0)) {
+        rc = error_run("cannot write %s", dat_path);
+        goto done;
+    }
+    if (*curves == 0)
+        goto done;
+    if (!(gp = fopen(gp_path, "w"))) {
+        rc = error_run("cannot create %s: %s", gp_path, strerror(errno));
+        goto done;
+    }
+    io->script(gp, dat_path, io->ctx);
+    if (ferror(gp) | (fclose(gp) != 0)) {
+        rc = error_run("cannot write %s", gp_path);
+        goto done;
+    }
+    rc = plot_run(gnuplot, gp_path, dir);
+done:
+    unlink(dat_path);
+    unlink(gp_path);
+    rmdir(dir);
+    return rc;
 }

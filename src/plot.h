@@ -17,6 +17,22 @@ int plot_find_gnuplot(char *path, size_t size);
 /* Run 'gnuplot script' with HOME=home. 0 ok; RQ_ERR_RUN (with a message) when it
  * cannot be started or exits non-zero. */
 int plot_run(const char *gnuplot, const char *script, const char *home);
+/* One figure from one data file and one script, in a fresh scratch directory (mkdtemp
+ * STEM.XXXXXX under $TMPDIR or /tmp, removed afterwards): data(fp, ctx) writes the data
+ * and returns how many curves it holds (0: nothing to draw, gnuplot is not run);
+ * script(fp, dat_path, ctx) writes the gnuplot script. *curves = data's count; 0 or
+ * RQ_ERR_RUN (a scratch file that cannot be written, gnuplot failing). */
+struct plot_io {
+    int (*data)(FILE *fp, void *ctx);
+    void (*script)(FILE *fp, const char *dat_path, void *ctx);
+    void *ctx;
+};
+int plot_draw(const char *gnuplot, const char *stem, const struct plot_io *io, int *curves);
+/* An SVG that gnuplot wrote to tmp, until it is committed to path: drawn 0 (not drawn:
+ * commit removes a stale path), 1 (drawn: commit renames tmp onto path and sets 2), 2
+ * (committed). abort removes tmp unless committed. */
+int plot_svg_commit(int *drawn, const char *tmp, const char *path);
+void plot_svg_abort(int drawn, const char *tmp);
 /* s as a gnuplot single-quoted string (quotes doubled, line ends as spaces). */
 void plot_put_string(FILE *fp, const char *s);
 
