@@ -217,12 +217,16 @@ static int sample3d(double t, const double *y, void *user)
  * RAIL_ATOL_FACTOR times model3d_scales' tolerances: at 300 km/h on the +-4 mm track their
  * vertical motion on the pads led the error estimate (every limiting state a rail's
  * vertical velocity or displacement), while 3e-7 m of rail height is 3e-3 of the wheel's
- * Hertz approach at the static load (~0.1 mm), 0.5 % of P. The vehicle's displacements
- * take 3e-8 m. State A, 6 s of the 2 Hz sine at 0.1 g: 14,285 steps against 37,400 at
- * 1e-8 m on every state, max Q/P, its 0.05 s value and Delta P / Pbar within 0.7 % of
- * rtol 1e-7 / atol 1e-9. */
+ * Hertz approach at the static load (~0.1 mm), 0.5 % of P. Then the wheelsets' spin
+ * perturbation rates (pitch rates) led it: they take SPIN_ATOL_FACTOR times theirs, 3e-4
+ * rad/s, 1.3e-3 m/s at the tread, a longitudinal creepage of 2e-5 at 300 km/h against the
+ * ~1e-3 at which the creep force saturates. The vehicle's displacements take 3e-8 m.
+ * State A, 6 s of the 2 Hz sine at 0.1 g: 12,120 steps against 37,400 at 1e-8 m on every
+ * state, max Q/P, its 0.05 s value and Delta P / Pbar within 0.5 % of rtol 1e-7 / atol
+ * 1e-9. */
 #define ATOL_DEFAULT_M 3e-8
 #define RAIL_ATOL_FACTOR 10.0
+#define SPIN_ATOL_FACTOR 10.0
 
 static int read_keys(struct job *job, struct keys3d *k)
 {
@@ -359,6 +363,9 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         atol[i] *= RAIL_ATOL_FACTOR;
         atol[MODEL3D_NQ + i] *= RAIL_ATOL_FACTOR;
     }
+    for (int w = 0; w < MODEL3D_WHEELSETS; w++)
+        atol[MODEL3D_NQ + MODEL3D_DOF_PER_BODY * (MODEL3D_WHEELSET_0 + w) + MODEL3D_PITCH] *=
+            SPIN_ATOL_FACTOR;
     struct integrator_system sys = {
         .n = MODEL3D_NY, .n_q = MODEL3D_NQ, .rhs = rhs3d, .col_ptr = col_ptr, .row_idx = row_idx,
         .n_roots = k->events ? MODEL3D_EVENTS : 0, .roots = roots3d,

@@ -880,7 +880,7 @@ static void test_convergence(void)
 }
 
 /* The default tolerances per state kind (solver_3d.c: 3e-8 m on the vehicle, ten times
- * that on the rails) on the lumped track at 300 km/h against rtol 1e-7 / atol 1e-9: the
+ * that on the rails and on the wheelsets' spin rates) on the lumped track at 300 km/h against rtol 1e-7 / atol 1e-9: the
  * indices within 1 %. */
 static void test_tolerance_kinds(void)
 {
