@@ -7,6 +7,8 @@
 /* 2: the record window (manifest cut); 3: the loaded heights with preloads, the damped
  * bump stop, the 3D rail roll and m g h, forces at the contact points (issue "one
  * vehicle"); the manifest's or site file's content enters the ID beside the params; 4: KLU's
- * ordering by measured fill (AMD), the 2D model at BDF order 2 and atol 5e-8 m */
-#define RQ_SOLVER_VERSION "solver-4"
+ * ordering by measured fill (AMD), the 2D model at BDF order 2 and atol 5e-8 m, the 3D
+ * model's atol 3e-8 m and ten times it on the rails; 5: the 3D wheelsets' spin rates ten
+ * times their tolerance */
+#define RQ_SOLVER_VERSION "solver-5"
 #endif
