@@ -143,6 +143,15 @@ limitcurve: deps
 	$(BUILD)/railquake reduce limitcurve $(LIMITCURVE_LIMITS) --refine --refine-tol 4% \
 	  --refine-bases max_qp,max_unloading,max_lift_mm --keep-going && exit $$status
 
+# What the threshold depends on (jobs/sensitivity.campaign: the six paper records, both 2D
+# parameter sets, 13 chosen values each set low and high one at a time, the ladder up to
+# Q/P 0.20) into results/sensitivity/{sensitivity.csv,fig_tornado.svg,report.html}.
+sensitivity: deps
+	$(MAKE) all
+	$(BUILD)/railquake plan jobs/sensitivity.campaign
+	$(BUILD)/railquake run sensitivity; status=$$?; \
+	$(BUILD)/railquake reduce sensitivity && exit $$status
+
 install: $(BUILD)/railquake
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/railquake \
 	  $(DESTDIR)$(PREFIX)/share/man/man1
@@ -154,5 +163,5 @@ clean:
 	rm -rf build build-asan build-fuzz
 
 .PHONY: all tests check asan fuzz fuzz-build bench deps test demo paper paper3d fragility limitcurve \
-        install clean
+        sensitivity install clean
 .DELETE_ON_ERROR:

@@ -247,9 +247,10 @@ static const struct axis_spec *find_axis(const char *key)
 
 static int unknown_key(const struct campaign *c, const struct kv_entry *e)
 {
-    const char *names[sizeof axis_specs / sizeof axis_specs[0] + 5] = {"name", "model", "duration_s",
-                                                                       "extend", "extend_ratio"};
-    size_t n = 5;
+    const char *names[sizeof axis_specs / sizeof axis_specs[0] + 8] = {
+        "name", "model", "duration_s", "extend", "extend_ratio", "vary_mode", "vary_samples",
+        "vary_seed"};
+    size_t n = 8;
     for (size_t i = 0; i < sizeof axis_specs / sizeof axis_specs[0]; i++)
         names[n++] = axis_specs[i].campaign_key;
     const char *near = suggest_closest(e->key, names, n);
@@ -257,7 +258,8 @@ static int unknown_key(const struct campaign *c, const struct kv_entry *e)
         return error_input(c->path, e->line, "unknown key '%s' (did you mean '%s'?)", e->key, near);
     return error_input(c->path, e->line, "unknown key '%s' (expected name, records, pga_g or"
                        " pga_gal, speeds_kmh, states, seeds, model, params, duration_s,"
-                       " extend, extend_ratio or solver.KEY)", e->key);
+                       " extend, extend_ratio, solver.KEY, vary.NAME, vary_mode, vary_samples or"
+                       " vary_seed)", e->key);
 }
 
 /* Axes in the fixed grid order: the named ones, then options in file order. */
@@ -288,10 +290,29 @@ static int parse_entries(struct campaign *c, const struct kvfile *kv)
             rc = check_option_key(c, e, key);
             if (rc == RQ_OK)
                 rc = parse_axis(c, key, NULL, e);
-        } else
+        } else if ((rc = variation_parse(&c->vary, e, c->path)) > 0)
             rc = unknown_key(c, e);
     }
     return rc;
+}
+
+static int check_grid(struct campaign *c, const struct kvfile *kv);
+
+/* The variations' derived files onto the params axis (after the name is known). */
+static int expand_variations(struct campaign *c, const struct kvfile *kv)
+{
+    int rc = variation_check(&c->vary, c->path);
+    if (rc < 0 || c->vary.count == 0)
+        return rc;
+    struct campaign_axis *a = NULL;
+    for (size_t i = 0; i < c->n_axes; i++)
+        if (!strcmp(c->axes[i].key, "params"))
+            a = &c->axes[i];
+    if (!a)
+        return error_input(c->path, c->vary.v[0].line, "vary.%s needs 'params' (the files "
+                           "the variations derive from)", c->vary.v[0].name);
+    rc = variation_expand(&c->vary, c->name, c->path, &a->values, &a->count);
+    return rc < 0 ? rc : check_grid(c, kv);
 }
 
 static int check_grid(struct campaign *c, const struct kvfile *kv)
@@ -360,6 +381,8 @@ int campaign_load(struct campaign *c, const char *path)
         rc = error_input(path, 0, "cannot derive a campaign name from the file name; set 'name'");
         goto fail;
     }
+    if ((rc = expand_variations(c, &kv)) < 0)
+        goto fail;
     kvfile_release(&kv);
     return RQ_OK;
 fail:
@@ -402,5 +425,6 @@ void campaign_release(struct campaign *c)
     free(c->name);
     free(c->model);
     free(c->duration_s);
+    variation_release(&c->vary);
     memset(c, 0, sizeof *c);
 }

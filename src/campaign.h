@@ -14,6 +14,9 @@
  *                                      # KEY = VALUE; several values add a grid axis
  *   extend      = max_qp >= 0.2, pga_g <= 0.6   # the adaptive PGA ladder (ladder.h)
  *   extend_ratio = 1.2                 # its geometric step
+ *   vary.NAME   = LOW, HIGH            # parameter variations (variation.h): each params
+ *                                      # file is followed on its axis by derived files
+ *   vary_mode   = oat                  # oat | factorial | lhs (vary_samples, vary_seed)
  * The grid is params x records x pga x speeds x states x seeds x each multi-valued option, in
  * that order (the last axis varies fastest). Values are normalised (numbers with
  * "%.10g"), so "0.050" and "0.05" are the same job. Any other key, a bad number or
@@ -24,6 +27,7 @@
 
 #include "kvfile.h"
 #include "ladder.h"
+#include "variation.h"
 
 #include <stddef.h>
 
@@ -46,6 +50,7 @@ struct campaign {
     size_t n_axes;
     size_t n_jobs;          /* product of the axis lengths */
     struct ladder_rule extend;  /* extend.on = 0: no ladder */
+    struct variation_set vary;  /* count = 0: no variation */
 };
 
 int campaign_load(struct campaign *c, const char *path);

@@ -13,6 +13,8 @@
 #include "fragility_table.h"
 #include "limitcurve.h"
 #include "limitcurve_report.h"
+#include "sensitivity.h"
+#include "sensitivity_report.h"
 #include "reduce.h"
 #include "refine.h"
 #include "report.h"
@@ -27,6 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 static const char reduce_usage[] =
     "usage: railquake reduce NAME|DIR [--qp-limits L,...] [--unloading-limits L,...]\n"
@@ -50,6 +53,9 @@ static const char reduce_usage[] =
     "                     set, basis (the headline Q/P basis, max_unloading, max_lift_mm)\n"
     "                     and limit, the sine amplitude (gal, g; displacement mm) first\n"
     "                     reaching the limit against frequency and period\n"
+    "  sensitivity.csv    when the campaign varies parameters (vary.NAME = LOW, HIGH): the\n"
+    "                     threshold at each one's low, base and high value, per basis and\n"
+    "                     record, with the swing; fig_tornado.svg\n"
     "  report.html        the thresholds beside the published ones, figures (SVG, gnuplot)\n"
     "DIR is a campaign directory jobs/NAME (as for 'run') or a results directory holding\n"
     "jobs/. The results root is $RAILQUAKE_RESULTS, else results/.\n"
@@ -399,13 +405,19 @@ int cmd_reduce(int argc, char **argv)
     struct threshold_limits lim_lc;
     struct limitcurve lc = {0};
     struct limitcurve_figure lfig;
-    struct textfile_out lc_out = {0};
+    struct textfile_out lc_out = {0}, sens_out = {0}, steps_out = {0};
+    struct threshold_table sct = {0};
+    struct threshold_limits lim_sens;
+    struct sensitivity sens = {0};
+    struct sensitivity_figure sfig;
+    char variations[4200];
     struct figure_set fig;
     struct fragility_figure ffig;
     struct textfile_out out[OUT_COUNT];
     memset(&fig, 0, sizeof fig);
     memset(&ffig, 0, sizeof ffig);
     memset(&lfig, 0, sizeof lfig);
+    memset(&sfig, 0, sizeof sfig);
     memset(out, 0, sizeof out);
     rc = reduce_collect(&set, paths.jobs, paths.queue);
     if (rc < 0)
@@ -429,6 +441,13 @@ int cmd_reduce(int argc, char **argv)
         rc = threshold_compute(&lct, &set, &lim_lc);
     if (rc == RQ_OK)
         rc = limitcurve_compute(&lc, &lct);
+    sensitivity_limits(&lim, &lim_sens);
+    if (rc == RQ_OK)
+        rc = pathf(variations, sizeof variations, "%s/%s", paths.campaign, VARIATION_FILE);
+    if (rc == RQ_OK && access(variations, F_OK) == 0)
+        rc = threshold_compute(&sct, &set, &lim_sens);
+    if (rc == RQ_OK && access(variations, F_OK) == 0)
+        rc = sensitivity_compute(&sens, variations, &sct);
     if (rc < 0)
         goto done;
 
@@ -444,9 +463,25 @@ int cmd_reduce(int argc, char **argv)
         if (rc == RQ_OK)
             rc = textfile_open(&lc_out, path);
     }
+    if (rc == RQ_OK && sens.count) {
+        char path[4200];
+        rc = pathf(path, sizeof path, "%s/sensitivity.csv", paths.out);
+        if (rc == RQ_OK)
+            rc = textfile_open(&sens_out, path);
+    }
+    if (rc == RQ_OK && sens.nsteps) {
+        char path[4200];
+        rc = pathf(path, sizeof path, "%s/steps.csv", paths.out);
+        if (rc == RQ_OK)
+            rc = textfile_open(&steps_out, path);
+    }
     if (rc < 0)
         goto done;
     reduce_write_peaks(&set, out[OUT_PEAKS].fp);
+    if (sens.nsteps)
+        sensitivity_write_steps_csv(&sens, steps_out.fp);
+    if (sens.count)
+        sensitivity_write_csv(&sens, sens_out.fp);
     if (lc.count)
         limitcurve_write_csv(&lc, lc_out.fp);
     threshold_write_csv(&thr, out[OUT_THRESHOLDS].fp);
@@ -460,11 +495,13 @@ int cmd_reduce(int argc, char **argv)
         rc = fragility_figure_draw(&ffig, paths.out, &frag, lim.ix[0]);
     if (rc == RQ_OK)
         rc = limitcurve_report_draw(&lfig, paths.out, &lc);
+    if (rc == RQ_OK)
+        rc = sensitivity_report_draw(&sfig, paths.out, &sens, lim_sens.ix[0]);
     if (rc < 0)
         goto done;
     struct report_sure_input sure = {&set, &thr, &bases, &lim, &frag, &ffig};
     struct report_input in = {paths.name, paths.jobs, &set, &thr, &sp, &fig, &lim, &sure,
-                              &lc, &lfig};
+                              &lc, &lfig, &sens, &sfig, lim_sens.ix[0]};
     report_write_html(out[OUT_REPORT].fp, &in);
 
     for (int k = 0; k < OUT_REPORT && rc == RQ_OK; k++)
@@ -477,6 +514,12 @@ int cmd_reduce(int argc, char **argv)
         rc = textfile_commit(&lc_out);
     if (rc == RQ_OK)
         rc = limitcurve_report_commit(&lfig);
+    if (rc == RQ_OK && sens.count)
+        rc = textfile_commit(&sens_out);
+    if (rc == RQ_OK && sens.nsteps)
+        rc = textfile_commit(&steps_out);
+    if (rc == RQ_OK)
+        rc = sensitivity_report_commit(&sfig);
     if (rc == RQ_OK)
         rc = textfile_commit(&out[OUT_REPORT]);
     if (rc == RQ_OK)
@@ -484,6 +527,11 @@ int cmd_reduce(int argc, char **argv)
     if (rc == RQ_OK && lc.count)
         printf("wrote %s/limitcurve.csv: %zu points, %zu parameter set%s%s\n", paths.out, lc.count,
                lc.sets, lc.sets == 1 ? "" : "s", lfig.drawn ? ", fig_limitcurve.svg" : "");
+    if (rc == RQ_OK && sens.count)
+        printf("wrote %s/sensitivity.csv: %zu rows%s\n", paths.out, sens.count,
+               sfig.drawn ? ", fig_tornado.svg" : "");
+    if (rc == RQ_OK && sens.nsteps)
+        printf("wrote %s/steps.csv: %zu rows\n", paths.out, sens.nsteps);
 done:
     for (int k = 0; k < OUT_COUNT; k++)
         textfile_abort(&out[k]); /* no-op for committed ones */
@@ -492,6 +540,11 @@ done:
     textfile_abort(&lc_out);
     limitcurve_report_abort(&lfig);
     limitcurve_release(&lc);
+    textfile_abort(&sens_out);
+    textfile_abort(&steps_out);
+    sensitivity_report_abort(&sfig);
+    sensitivity_release(&sens);
+    threshold_release(&sct);
     threshold_release(&lct);
     fragility_table_release(&frag);
     superposition_release(&sp);

@@ -124,25 +124,16 @@ int fragility_figure_draw(struct fragility_figure *f, const char *out_dir,
                           const struct fragility_table *t, enum threshold_index basis)
 {
     memset(f, 0, sizeof *f);
-    snprintf(f->path, sizeof f->path, "%s/%s", out_dir, FRAGILITY_FIGURE_FILE);
-    snprintf(f->tmp, sizeof f->tmp, "%s/.%s.tmp.%ld", out_dir, FRAGILITY_FIGURE_FILE,
-             (long)getpid());
-    char gnuplot[4096];
-    if (plot_find_gnuplot(gnuplot, sizeof gnuplot) != 0) {
-        snprintf(f->note, sizeof f->note, "not drawn: gnuplot was not found when the report was made");
+    char gnuplot[4096], empty[200];
+    if (plot_svg_begin(out_dir, FRAGILITY_FIGURE_FILE, f->path, f->tmp, sizeof f->path, gnuplot,
+                       sizeof gnuplot, f->note, sizeof f->note) != 0)
         return RQ_OK;
-    }
     struct draw_ctx d = {f, t, basis, 0};
     struct plot_io io = {draw_data, draw_script, &d};
     int n = 0, rc = plot_draw(gnuplot, "fragility", &io, &n);
-    if (rc == RQ_OK && n == 0)
-        snprintf(f->note, sizeof f->note, "no fragility of %s at 0.20 could be fitted (too few "
-                 "motions, or their outcomes do not overlap)", threshold_index_name(basis));
-    else if (rc == RQ_OK)
-        f->drawn = 1;
-    if (rc < 0)
-        fragility_figure_abort(f);
-    return rc;
+    snprintf(empty, sizeof empty, "no fragility of %s at 0.20 could be fitted (too few "
+             "motions, or their outcomes do not overlap)", threshold_index_name(basis));
+    return plot_svg_end(rc, n, &f->drawn, f->note, sizeof f->note, empty, f->tmp);
 }
 
 int fragility_figure_commit(struct fragility_figure *f)

@@ -180,16 +180,12 @@ int limitcurve_report_draw(struct limitcurve_figure *f, const char *out_dir,
                            const struct limitcurve *lc)
 {
     memset(f, 0, sizeof *f);
-    snprintf(f->path, sizeof f->path, "%s/%s", out_dir, LIMITCURVE_FIGURE_FILE);
-    snprintf(f->tmp, sizeof f->tmp, "%s/.%s.tmp.%ld", out_dir, LIMITCURVE_FIGURE_FILE,
-             (long)getpid());
+    char gnuplot[4096];
+    if (plot_svg_begin(out_dir, LIMITCURVE_FIGURE_FILE, f->path, f->tmp, sizeof f->path, gnuplot,
+                       sizeof gnuplot, f->note, sizeof f->note) != 0)
+        return RQ_OK;
     if (lc->count == 0) {
         snprintf(f->note, sizeof f->note, "no sine:CYCLES:FREQ motion in the campaign");
-        return RQ_OK;
-    }
-    char gnuplot[4096];
-    if (plot_find_gnuplot(gnuplot, sizeof gnuplot) != 0) {
-        snprintf(f->note, sizeof f->note, "not drawn: gnuplot was not found when the report was made");
         return RQ_OK;
     }
     struct curve *cv = malloc(lc->count * sizeof *cv);
@@ -199,13 +195,8 @@ int limitcurve_report_draw(struct limitcurve_figure *f, const char *out_dir,
     struct plot_io io = {draw_data, draw_script, &d};
     int drawn = 0, rc = plot_draw(gnuplot, "limitcurve", &io, &drawn);
     free(cv);
-    if (rc == RQ_OK && drawn == 0)
-        snprintf(f->note, sizeof f->note, "no limit was reached at any frequency");
-    else if (rc == RQ_OK)
-        f->drawn = 1;
-    if (rc < 0)
-        limitcurve_report_abort(f);
-    return rc;
+    return plot_svg_end(rc, drawn, &f->drawn, f->note, sizeof f->note,
+                        "no limit was reached at any frequency", f->tmp);
 }
 
 int limitcurve_report_commit(struct limitcurve_figure *f)

@@ -187,3 +187,26 @@ done:
     rmdir(dir);
     return rc;
 }
+
+int plot_svg_begin(const char *out_dir, const char *file, char *path, char *tmp, size_t size,
+                   char *gnuplot, size_t gsize, char *note, size_t nsize)
+{
+    snprintf(path, size, "%s/%s", out_dir, file);
+    snprintf(tmp, size, "%s/.%s.tmp.%ld", out_dir, file, (long)getpid());
+    if (plot_find_gnuplot(gnuplot, gsize) == 0)
+        return 0;
+    snprintf(note, nsize, "not drawn: gnuplot was not found when the report was made");
+    return 1;
+}
+
+int plot_svg_end(int rc, int curves, int *drawn, char *note, size_t nsize,
+                 const char *empty_note, const char *tmp)
+{
+    if (rc == RQ_OK && curves == 0)
+        snprintf(note, nsize, "%s", empty_note);
+    else if (rc == RQ_OK)
+        *drawn = 1;
+    if (rc < 0)
+        plot_svg_abort(*drawn, tmp);
+    return rc;
+}

@@ -28,6 +28,15 @@ struct plot_io {
     void *ctx;
 };
 int plot_draw(const char *gnuplot, const char *stem, const struct plot_io *io, int *curves);
+/* A figure's prologue: path = OUT_DIR/FILE, tmp = OUT_DIR/.FILE.tmp.PID (each size
+ * bytes), gnuplot's path (gsize bytes): 0, or 1 when gnuplot is not found (note says so;
+ * the figure is not drawn). */
+int plot_svg_begin(const char *out_dir, const char *file, char *path, char *tmp, size_t size,
+                   char *gnuplot, size_t gsize, char *note, size_t nsize);
+/* Its epilogue after plot_draw's rc and curves: *drawn = 1 when drawn, note = empty_note
+ * when there was nothing to draw, tmp removed on an error. Returns rc. */
+int plot_svg_end(int rc, int curves, int *drawn, char *note, size_t nsize,
+                 const char *empty_note, const char *tmp);
 /* An SVG that gnuplot wrote to tmp, until it is committed to path: drawn 0 (not drawn:
  * commit removes a stale path), 1 (drawn: commit renames tmp onto path and sets 2), 2
  * (committed). abort removes tmp unless committed. */

@@ -659,6 +659,8 @@ void report_write_html(FILE *fp, const struct report_input *in)
         report_sure_write(fp, in->sure);
     if (in->lc && in->lc_fig)
         limitcurve_report_write_html(fp, in->lc, in->lc_fig);
+    if (in->sens && in->sens_fig)
+        sensitivity_report_write_html(fp, in->sens, in->sens_fig, in->sens_basis);
     section_notes(fp);
     fputs("</body>\n</html>\n", fp);
 }

@@ -11,6 +11,7 @@
 
 #include "figure.h"
 #include "limitcurve_report.h"
+#include "sensitivity_report.h"
 #include "report_sure.h"
 #include "reduce.h"
 #include "superposition.h"
@@ -39,6 +40,9 @@ struct report_input {
     const struct report_sure_input *sure;   /* bases and fragility (NULL: not shown) */
     const struct limitcurve *lc;            /* limit curves (NULL or empty: not shown) */
     const struct limitcurve_figure *lc_fig;
+    const struct sensitivity *sens;         /* sensitivity (NULL or empty: not shown) */
+    const struct sensitivity_figure *sens_fig;
+    enum threshold_index sens_basis;
 };
 
 /* Helpers shared with report_sure.c: HTML-escaped text; a number or an em dash when it
