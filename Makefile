@@ -36,7 +36,7 @@ $(BUILD)/librailquake.a: $(LIB_OBJ)
 $(BUILD)/railquake: $(BUILD)/obj/main.o $(BUILD)/librailquake.a
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(RQ_LDLIBS) $(LDLIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/tap.h $(BUILD)/librailquake.a
+$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(BUILD)/librailquake.a
 	@mkdir -p $(@D)
 	$(CC) $(RQ_CFLAGS) $(CFLAGS) $(RQ_CPPFLAGS) $(CPPFLAGS) -Itests $(LDFLAGS) -o $@ $< \
 		$(BUILD)/librailquake.a $(RQ_LDLIBS) $(TEST_LDLIBS) $(LDLIBS)

@@ -34,6 +34,9 @@ struct integrator_system {
     /* df/dy sparsity in CSC, diagonal included: col_ptr[n + 1], row_idx[nnz] */
     const int *col_ptr, *row_idx;
     int nnz;
+    /* optional: the Jacobian's values at (t, y), f = f(t, y), in the pattern's order
+     * (values[nnz]); NULL: coloured finite differences (integrator_cvode.c) */
+    int (*jac)(double t, const double *y, const double *f, double *values, void *user);
     const double *atol;         /* per state */
     const double *typical;      /* per state: magnitude for finite-difference steps */
     void *user;
@@ -56,6 +59,11 @@ struct integrator_options {
      * of the system's event functions, so that no step spans the kink of a contact
      * opening or closing or of an impact (the BDF history across it is not smooth) */
     int reinit_at_roots;
+    /* CVODE: every remap_dt_s (> 0; 0: never) from t0, stop there, let remap change the
+     * state's layout in place (a moving track window shifting by a slab: the same
+     * physical state, re-indexed) and restart (CVodeReInit), after that time's samples */
+    double remap_dt_s;
+    int (*remap)(double t, double *y, void *user);
     int (*sample)(double t, const double *y, void *user);
     void *sample_user;
 };
@@ -69,9 +77,14 @@ struct integrator_stats {
      * 1 COLAMD) */
     long klu_fill[2];
     int klu_ordering;
+    int states, jac_nnz;        /* the system's n and its pattern's nonzeros */
+    long remaps;                /* CVODE: the remaps done */
     double sample_dt_s;         /* the interval actually used */
 };
 
+/* Greedy column colouring of a CSC pattern (n columns): a colour's columns share no row.
+ * Returns the number of colours, or RQ_ERR_RUN. */
+int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, int *colour);
 int integrator_cvode_run(const struct integrator_system *sys, const struct integrator_options *opt,
                          double *y, struct integrator_stats *st);
 int integrator_zhai_run(const struct integrator_system *sys, const struct integrator_options *opt,

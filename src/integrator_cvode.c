@@ -73,6 +73,9 @@ static int cv_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_
         cp[j] = s->col_ptr[j];
     for (int k = 0; k < s->nnz; k++)
         ri[k] = s->row_idx[k];
+    if (s->jac) {
+        return s->jac(t, yv, f0, a, s->user);
+    }
     double sq = sqrt(DBL_EPSILON);
     for (int c = 0; c < u->n_colours; c++) {
         memcpy(u->ytmp, yv, sizeof(double) * (size_t)s->n);
@@ -96,10 +99,10 @@ static int cv_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_
     return 0;
 }
 
-/* Greedy column colouring: a colour's columns share no row. */
-static int colour_columns(const struct integrator_system *s, int *colour)
+/* Greedy column colouring (integrator.h). */
+int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, int *colour)
 {
-    int n = s->n, n_colours = 0;
+    int n_colours = 0;
     unsigned char *used = calloc((size_t)n * (size_t)n, 1);   /* [colour][row] */
     if (!used)
         return error_run("out of memory");
@@ -107,14 +110,14 @@ static int colour_columns(const struct integrator_system *s, int *colour)
         int c = 0;
         for (;; c++) {
             int clash = 0;
-            for (int k = s->col_ptr[j]; k < s->col_ptr[j + 1] && !clash; k++)
-                clash = used[(size_t)c * n + s->row_idx[k]];
+            for (int k = col_ptr[j]; k < col_ptr[j + 1] && !clash; k++)
+                clash = used[(size_t)c * n + row_idx[k]];
             if (!clash)
                 break;
         }
         colour[j] = c;
-        for (int k = s->col_ptr[j]; k < s->col_ptr[j + 1]; k++)
-            used[(size_t)c * n + s->row_idx[k]] = 1;
+        for (int k = col_ptr[j]; k < col_ptr[j + 1]; k++)
+            used[(size_t)c * n + row_idx[k]] = 1;
         if (c + 1 > n_colours)
             n_colours = c + 1;
     }
@@ -246,6 +249,12 @@ static int cv_setup(void *mem, const struct integrator_system *sys,
     return RQ_OK;
 }
 
+/* the time of remap k + 1 (INFINITY without remaps) */
+static double next_remap(const struct integrator_options *opt, long k)
+{
+    return opt->remap && opt->remap_dt_s > 0 ? opt->t0 + (double)(k + 1) * opt->remap_dt_s : INFINITY;
+}
+
 int integrator_cvode_run(const struct integrator_system *sys, const struct integrator_options *opt,
                          double *y0, struct integrator_stats *st)
 {
@@ -258,6 +267,8 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
     int rc = RQ_ERR_RUN, n = sys->n;
     memset(st, 0, sizeof *st);
     st->sample_dt_s = opt->sample_dt_s;
+    st->states = n;
+    st->jac_nnz = sys->nnz;
     u.colour = malloc(sizeof(int) * (size_t)n);
     u.ytmp = malloc(sizeof(double) * (size_t)n);
     u.ftmp = malloc(sizeof(double) * (size_t)n);
@@ -265,7 +276,7 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
         error_run("out of memory");
         goto fail;
     }
-    if ((u.n_colours = colour_columns(sys, u.colour)) < 0)
+    if (!sys->jac && (u.n_colours = integrator_cvode_colour(n, sys->col_ptr, sys->row_idx, u.colour)) < 0)
         goto fail;
     if (check(SUNContext_Create(NULL, &ctx), "SUNContext_Create") < 0)
         goto fail;
@@ -303,6 +314,10 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
         goto fail;
     k = 1;
     rc = RQ_ERR_RUN;
+    long n_remap = 0;
+    double t_remap = next_remap(opt, n_remap);
+    if (t_remap < opt->t_end && check(CVodeSetStopTime(mem, t_remap), "CVodeSetStopTime") < 0)
+        goto fail;
     while (t < opt->t_end) {
         int flag = CVode(mem, opt->t_end, y, &t, CV_ONE_STEP);
         if (check(flag, "CVode") < 0)
@@ -314,6 +329,17 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
         rc = RQ_ERR_RUN;
         if (flag == CV_ROOT_RETURN && opt->reinit_at_roots && t < opt->t_end) {
             if (collect_stats(mem, &u, st) < 0 || check(CVodeReInit(mem, t, y), "CVodeReInit") < 0)
+                goto fail;
+        }
+        if (t >= t_remap && t < opt->t_end) {
+            /* the stop time was reached: re-index, restart, set the next stop */
+            if ((rc = opt->remap(t, N_VGetArrayPointer(y), opt->sample_user)) != 0)
+                goto fail;
+            rc = RQ_ERR_RUN;
+            st->remaps = ++n_remap;
+            t_remap = next_remap(opt, n_remap);
+            if (collect_stats(mem, &u, st) < 0 || check(CVodeReInit(mem, t, y), "CVodeReInit") < 0 ||
+                check(CVodeSetStopTime(mem, fmin(t_remap, opt->t_end)), "CVodeSetStopTime") < 0)
                 goto fail;
         }
     }

@@ -26,6 +26,9 @@ int integrator_zhai_run(const struct integrator_system *sys, const struct integr
     int n = sys->n, nq = sys->n_q, rc = RQ_OK;
     double dt = opt->dt_s;
     memset(st, 0, sizeof *st);
+    st->states = n;
+    if (opt->remap)
+        return error_run("Zhai integrator: no remapped (moving-window) systems");
     if (!(dt > 0))
         return error_run("Zhai integrator: dt_s = %g must be > 0", dt);
     long per_sample = lround(opt->sample_dt_s / dt);

@@ -9,6 +9,7 @@
  * touching (penetration 0) on the smooth, undeflected track. */
 #include "model3d.h"
 #include "error.h"
+#include "model3d_fe.h"
 #include "job.h"
 
 #include <math.h>
@@ -167,7 +168,8 @@ static void build_vehicle(struct model3d *m, const struct params *p)
  * support at +-d under the foot, d giving the torsional support. The section's centre
  * of mass is the rail's centroid, h_rail - h_na below the head top where the wheel
  * loads it; the lateral fastener acts at the foot. On the rigid track the rail DOF
- * get a unit mass and no force (they stay at zero). */
+ * get a unit mass and no force (they stay at zero); on the FE track a unit mass and
+ * only the contact's force: they are the FE rails at the wheels (model3d_fe.h). */
 static void build_track(struct model3d *m, const struct track_fe_params *p, double rail_semi_spacing_m)
 {
     double mass_per_m = p->rho * p->area, shear = p->e / (2.0 * (1.0 + p->nu));
@@ -269,11 +271,12 @@ int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3
     kvfile_get_string(kv, "name", &name, 0);
     m->dampers = opt && opt->dampers == 0 ? 0 : 1;
     m->creep = opt && opt->creep == 0 ? 0 : 1;
-    static const char *const track_names[] = {"rigid", "lumped"};
+    static const char *const track_names[] = {"rigid", "lumped", "fe"};
+    static const enum model3d_track tracks[] = {MODEL3D_TRACK_RIGID, MODEL3D_TRACK_LUMPED, MODEL3D_TRACK_FE};
     int track;
-    if ((rc = kvfile_get_choice(kv, "track", opt ? opt->track : NULL, track_names, 2, &track)) < 0)
+    if ((rc = kvfile_get_choice(kv, "track", opt ? opt->track : NULL, track_names, 3, &track)) < 0)
         return rc;
-    m->track = track == 0 ? MODEL3D_TRACK_RIGID : MODEL3D_TRACK_LUMPED;
+    m->track = tracks[track];
     /* the word names the stop's material (its numbers are the file's); none: no stop */
     static const char *const stop_names[] = {"rubber", "steel", "none"};
     int stop;
@@ -286,6 +289,11 @@ int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3
         return rc;
     }
     build_track(m, &m->fe_params, m->contact_semi_spacing_m - m->table.offset_m);
+    if (m->track == MODEL3D_TRACK_FE &&
+        (rc = model3d_fe_build(m, kv, m->contact_semi_spacing_m - m->table.offset_m)) < 0) {
+        model3d_release(m);
+        return rc;
+    }
     m->static_wheel_load_n = NAN;
     return RQ_OK;
 }
@@ -293,6 +301,7 @@ int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3
 void model3d_release(struct model3d *m)
 {
     contact_table_release(&m->table);
+    track_fe_release(&m->fe);
     profile_release(&m->wheel_profile);
     profile_release(&m->rail_profile);
 }

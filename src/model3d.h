@@ -19,8 +19,10 @@
  *           rail: no wave propagation along the rail, no coupling between the wheels
  *           through the rail, and the fastener spacing does not pass under the wheel (no
  *           parametric excitation). The slab is fixed to the ground (bolted).
- * The finite-element rails on discrete fasteners of DESIGN.md (track_fe.h) are built
- * and checked on their own but not yet coupled to the vehicle: not implemented here.
+ *   fe      the finite-element rails on discrete fasteners over slabs on mortar of
+ *           DESIGN.md (track_fe.h), coupled through the rail sections at the wheels,
+ *           which then hold only the contact's force (model3d_fe.h: the coupled state,
+ *           the moving window, the Jacobian).
  *
  * Bodies: car body, two bogie frames, four wheelsets; each with lateral y (to the
  * LEFT), vertical z (UP), roll phi (about the forward x axis), pitch beta (about y)
@@ -78,7 +80,7 @@
  * smooth-track equilibrium.
  * Left out: the spin moment (f33) and the longitudinal DOF; the contact tables' relative
  * roll (the table is looked up at dphi = 0; dphi is reported per wheel) and the forces at
- * the contact point rather than the tape circle; the finite-element rail (above).
+ * the contact point rather than the tape circle.
  * Equations: M dv/dt = f(t, q, v) with M diagonal, f including gravity and the base
  * excitation -m a_g(t) on every lateral DOF; root functions (model3d_events) at every
  * zone's contact and bump-stop impact, where solver_3d.c restarts CVODE. The struct is
@@ -86,7 +88,8 @@
  * the physics functions do no I/O and touch no globals.
  * Files: model3d.c (parameters, layout, kinematics, Jacobian pattern), model3d_forces.c
  * (suspension, stops, gravity, gyroscopic moments, model3d_forces / model3d_eval),
- * model3d_contact.c (wheel-rail contact of one wheel). */
+ * model3d_contact.c (wheel-rail contact of one wheel), model3d_fe.c and model3d_fe_jac.c
+ * (the vehicle on the finite-element track). */
 #ifndef RQ_MODEL3D_H
 #define RQ_MODEL3D_H
 
@@ -117,7 +120,7 @@ enum { MODEL3D_Y, MODEL3D_Z, MODEL3D_ROLL, MODEL3D_PITCH, MODEL3D_YAW, MODEL3D_D
 #define MODEL3D_ZONES 2                          /* 0 tread, 1 flange (contact.h) */
 #define MODEL3D_MAX_SPRINGS 64
 
-enum model3d_track { MODEL3D_TRACK_RIGID, MODEL3D_TRACK_LUMPED };
+enum model3d_track { MODEL3D_TRACK_RIGID, MODEL3D_TRACK_LUMPED, MODEL3D_TRACK_FE };
 
 struct model3d_options {
     const char *track;                                  /* NULL: the params file's */
@@ -146,6 +149,13 @@ struct model3d {
      * lateral, vertical, in roll; the head top (contact point) from the centroid */
     double rail_fasteners[3], rail_head_m, rail_pad_half_spacing_m;
     struct track_fe_params fe_params;       /* the keys of track = fe (track_fe.h) */
+    /* track = fe (model3d_fe.h): the window, each wheelset's mesh coordinate at t = 0,
+     * the track's static stiffness condensed at the 24 rail-section DOF, and the shifts
+     * of the window so far (run state) */
+    struct track_fe fe;
+    double fe_xi0_m[MODEL3D_WHEELSETS];
+    double fe_condensed[MODEL3D_WHEELS * MODEL3D_RAIL_DOF_PER_WHEEL * MODEL3D_WHEELS * MODEL3D_RAIL_DOF_PER_WHEEL];
+    long fe_shifts;
     /* secondary lateral bump stop, per bogie, a rubber stop beyond its clearance (as the
      * 2D model's): F = max(0, k e + k3 e^3 + c de/dt), pushing only; absent when
      * bump_stop = none */

@@ -101,14 +101,16 @@ int model3d_forces(const struct model3d *m, double t, const double *y, double ag
         f[i] = -m->weight[i];
     for (int b = 0; b < MODEL3D_BODIES; b++)
         f[MODEL3D_DOF_PER_BODY * b + MODEL3D_Y] -= m->mass[MODEL3D_DOF_PER_BODY * b] * ag;
-    for (int w = 0; w < MODEL3D_WHEELS; w++)
+    for (int w = 0; w < MODEL3D_WHEELS && m->track == MODEL3D_TRACK_LUMPED; w++)
         f[MODEL3D_RAIL_DOF(w, 0)] -= m->mass[MODEL3D_RAIL_DOF(w, 0)] * ag;
     springs_force(m, q, v, f);      /* the fasteners too, on the lumped track */
     stops_force(m, q, v, f);
     for (int w = 0; w < MODEL3D_WHEELS; w++)
         clamped |= model3d_contact_force(m, t, w, q, v, z + 4 * w, f, zdot ? zdot + 4 * w : NULL,
                                          wheels ? &wheels[w] : NULL);
-    if (m->track != MODEL3D_TRACK_LUMPED)   /* rigid track: the rail DOF stay at zero */
+    /* rigid track: the rail DOF stay at zero; FE track: they carry the contact's force
+     * alone, which model3d_fe.c passes to the FE rails */
+    if (m->track == MODEL3D_TRACK_RIGID)
         for (int i = MODEL3D_VEHICLE_DOF; i < MODEL3D_NQ; i++)
             f[i] = 0.0;
     /* gyroscopic moments of the spinning wheelsets (angular momentum I_y Omega along the

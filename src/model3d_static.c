@@ -8,9 +8,10 @@
  * and yaw DOF are exactly zero, and the wheelsets' pitch angle (their free spin about
  * the axle, no stiffness) is set to zero, its RATE being the unknown that balances the
  * longitudinal creep: those DOF are held out of the unknowns, which are the heights of the seven bodies, the pitch of the car
- * body and of the bogies and, on the lumped track, the rails' lateral and vertical
+ * body and of the bogies and, on the lumped and FE tracks, the rails' lateral and vertical
  * displacements and roll (the rails are pushed apart and rolled outward by Q = N
- * sin(angle) at their heads); every residual is checked afterwards.
+ * sin(angle) at their heads; the FE track condensed at the wheels, model3d_fe.h);
+ * every residual is checked afterwards.
  * Solver: newton.h (KINSOL, Newton with line search, forward-difference Jacobian
  * solved by KLU), shared with model2d_static.c. Starting point: the whole vehicle sunk
  * by the closed-form rail and Hertz deflections (the preloads carry the weights), so
@@ -33,13 +34,27 @@ struct static_data {
     double y[MODEL3D_NY];
 };
 
+/* model3d_forces, and on the FE track the track condensed at the rail sections (their
+ * 24 x 24 static stiffness, model3d_fe.h): f_rail -= K_c u_rail. */
+static void static_forces(const struct model3d *m, const double *y, double *f,
+                          struct model3d_wheel *wheels)
+{
+    enum { R = MODEL3D_NQ - MODEL3D_VEHICLE_DOF };
+    model3d_forces(m, 0.0, y, 0.0, f, NULL, wheels);
+    if (m->track != MODEL3D_TRACK_FE)
+        return;
+    for (int i = 0; i < R; i++)
+        for (int j = 0; j < R; j++)
+            f[MODEL3D_VEHICLE_DOF + i] -= m->fe_condensed[R * i + j] * y[MODEL3D_VEHICLE_DOF + j];
+}
+
 static int residual(const double *x, double *r, void *user)
 {
     struct static_data *d = user;
     double f[MODEL3D_NQ];
     for (int i = 0; i < d->n; i++)
         d->y[d->free_dof[i]] = x[i];
-    model3d_forces(d->m, 0.0, d->y, 0.0, f, NULL, NULL);
+    static_forces(d->m, d->y, f, NULL);
     for (int i = 0; i < d->n; i++)
         r[i] = f[d->res_dof[i]] / d->m->vehicle_weight_n;
     return 0;
@@ -52,12 +67,14 @@ static void initial_guess(const struct model3d *m, double *y)
     double delta = m->hertz_G * pow(m->vehicle_weight_n / MODEL3D_WHEELS, 2.0 / 3.0);
     memset(y, 0, sizeof(double) * MODEL3D_NY);
     double z_r = 0;
-    if (m->track == MODEL3D_TRACK_LUMPED) {
-        int rz = MODEL3D_RAIL_DOF(0, 1);
+    if (m->track != MODEL3D_TRACK_RIGID) {
+        int rz = MODEL3D_RAIL_DOF(0, 1), r = MODEL3D_NQ - MODEL3D_VEHICLE_DOF;
         double k_v = 0;     /* the rail section's vertical support */
         for (int i = 0; i < m->n_springs; i++)
             if (m->springs[i].a == MODEL3D_RAIL_BODY(0))
                 k_v += m->springs[i].k[2];
+        if (m->track == MODEL3D_TRACK_FE)   /* its condensed diagonal: a stiffer guess */
+            k_v = m->fe_condensed[(r + 1) * (rz - MODEL3D_VEHICLE_DOF)];
         z_r = -(m->vehicle_weight_n / MODEL3D_WHEELS + m->weight[rz]) / k_v;
         for (int w = 0; w < MODEL3D_WHEELS; w++)
             y[MODEL3D_RAIL_DOF(w, 1)] = z_r;
@@ -95,7 +112,7 @@ int model3d_static_solve(struct model3d *m, double *y, struct model3d_static_inf
         d.res_dof[d.n] = pitch;
         d.n++;
     }
-    if (m->track == MODEL3D_TRACK_LUMPED)   /* the rails: pushed apart, down, rolled */
+    if (m->track != MODEL3D_TRACK_RIGID)    /* the rails: pushed apart, down, rolled */
         for (int w = 0; w < MODEL3D_WHEELS; w++)
             for (int c = 0; c < MODEL3D_RAIL_DOF_PER_WHEEL; c++) {
                 d.free_dof[d.n] = d.res_dof[d.n] = MODEL3D_RAIL_DOF(w, c);
@@ -105,7 +122,7 @@ int model3d_static_solve(struct model3d *m, double *y, struct model3d_static_inf
     double f[MODEL3D_NQ], worst = 0;
     struct model3d_wheel wheels[MODEL3D_WHEELS];
     if (rc == RQ_OK)
-        model3d_forces(m, 0.0, d.y, 0.0, f, NULL, wheels);
+        static_forces(m, d.y, f, wheels);
     if (rc < 0)
         return rc;
     for (int i = 0; i < MODEL3D_NQ; i++)

@@ -54,6 +54,9 @@ struct peaks {
      * matrix at t0 with the AMD and the COLAMD ordering; the run uses the smaller
      * (integrator.h). Solver effort, omitted from queue results like the timing. */
     double klu_fill_amd, klu_fill_colamd;
+    /* the solver's system (integrator.h): states and nonzeros of the Jacobian's fixed
+     * pattern (added after the KLU fill) */
+    double states, jac_nnz;
 };
 
 /* All numbers NaN, strings empty, status "ok". */

@@ -357,6 +357,8 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
     out->jac_evals = (double)st.jac_evals;
     out->klu_fill_amd = st.klu_fill[0] > 0 ? (double)st.klu_fill[0] : NAN;     /* NaN: Zhai */
     out->klu_fill_colamd = st.klu_fill[1] > 0 ? (double)st.klu_fill[1] : NAN;
+    out->states = st.states;
+    out->jac_nnz = st.jac_nnz;
     if (rc == SOLVE2D_DIVERGED)
         rc = error_run("%s (%s integrator%s)", r.diverged, k.integrator,
                        strcmp(k.integrator, "zhai") ? "" : ": try a smaller dt_s");

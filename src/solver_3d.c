@@ -15,7 +15,8 @@
  *                        (the paper's +-4 mm; default: the spectrum's own amplitudes)
  *   irregularity_ramp_m  fade-in length of the irregularity (default 20 m)
  *   track_length_m       run length when duration_s is not given (B without record)
- *   track                rigid | lumped (default: the params file's)
+ *   track                rigid | lumped | fe (default: the params file's; fe:
+ *                        model3d_fe.h, CVODE only)
  *   integrator           cvode (default) | zhai;   rtol, atol, dt_s as solver_2d.c (atol
  *                        default 3e-8 m on the vehicle, RAIL_ATOL_FACTOR times it on the rails)
  *   sample_dt_s          interval of the index samples (default 5e-4 s)
@@ -37,6 +38,8 @@
 #include "integrator.h"
 #include "irregularity.h"
 #include "model3d.h"
+#include "model3d_fe.h"
+#include "model3d_fe_jac.h"
 #include "model3d_static.h"
 #include "record.h"
 #include "solver.h"
@@ -57,6 +60,7 @@ struct mean2m {                 /* running mean of Q/P over the last n samples *
 
 struct run3d {
     struct model3d model;
+    struct model3d_fe_jac jac;      /* track = fe: the chain-rule Jacobian */
     struct indices ix[MODEL3D_WHEELSETS];
     struct mean2m mean[MODEL3D_WHEELS];
     struct textfile_out hist;
@@ -79,15 +83,49 @@ struct keys3d {
 
 /* ---- callbacks ------------------------------------------------------------------------ */
 
+/* the vehicle alone (rigid, lumped track) or on the FE track (model3d_fe.h) */
+static int eval3d(const struct model3d *m, double t, const double *y, double *ydot,
+                  struct model3d_wheel *wh)
+{
+    return m->track == MODEL3D_TRACK_FE ? model3d_fe_eval(m, t, y, ydot, wh)
+                                        : model3d_eval(m, t, y, ydot, wh);
+}
+
+static void events3d(const struct model3d *m, double t, const double *y, double *g)
+{
+    if (m->track == MODEL3D_TRACK_FE)
+        model3d_fe_events(m, t, y, g);
+    else
+        model3d_events(m, t, y, g);
+}
+
 static int rhs3d(double t, const double *y, double *ydot, void *user)
 {
-    model3d_eval(user, t, y, ydot, NULL);
+    struct run3d *r = user;
+    eval3d(&r->model, t, y, ydot, NULL);
     return 0;
 }
 
 static int roots3d(double t, const double *y, double *g, void *user)
 {
-    model3d_events(user, t, y, g);
+    struct run3d *r = user;
+    events3d(&r->model, t, y, g);
+    return 0;
+}
+
+static int jac3d(double t, const double *y, const double *f, double *values, void *user)
+{
+    struct run3d *r = user;
+    (void)f;
+    return model3d_fe_jac_eval(&r->jac, &r->model, t, y, values) < 0 ? -1 : 0;
+}
+
+/* the FE track's window moves on by a slab (model3d_fe.h) */
+static int remap3d(double t, double *y, void *user)
+{
+    struct run3d *r = user;
+    (void)t;
+    model3d_fe_shift(&r->model, y);
     return 0;
 }
 
@@ -154,9 +192,11 @@ static void history_header(FILE *fp)
  * flange tip past the gauge line and above the gauge point). A wheel that leaves the
  * contact table without having derailed, or a state that is no longer finite, is a
  * numerical blow-up: diverged. */
-static int wheel_state(const double *y, const struct model3d_wheel *wh, int *wheel)
+static int wheel_state(const struct model3d *m, const double *y, const struct model3d_wheel *wh,
+                       int *wheel)
 {
-    for (int i = 0; i < MODEL3D_NY; i++)
+    int n = m->track == MODEL3D_TRACK_FE ? model3d_fe_states(m) : MODEL3D_NY;
+    for (int i = 0; i < n; i++)
         if (!isfinite(y[i])) {
             *wheel = -1;
             return SOLVE3D_DIVERGED;
@@ -176,8 +216,8 @@ static int sample3d(double t, const double *y, void *user)
 {
     struct run3d *r = user;
     struct model3d_wheel wh[MODEL3D_WHEELS];
-    model3d_eval(&r->model, t, y, NULL, wh);
-    int wheel = -1, status = wheel_state(y, wh, &wheel);
+    eval3d(&r->model, t, y, NULL, wh);
+    int wheel = -1, status = wheel_state(&r->model, y, wh, &wheel);
     if (status == SOLVE3D_DIVERGED) {
         r->t_stop = t;
         r->wheel_stop = wheel;
@@ -197,7 +237,7 @@ static int sample3d(double t, const double *y, void *user)
     /* bump-stop impacts: the clearance closes between two samples (an impact of the
      * car body lasts ~0.1-0.4 s, hundreds of samples) */
     double g[MODEL3D_EVENTS];
-    model3d_events(&r->model, t, y, g);
+    events3d(&r->model, t, y, g);
     for (int i = 0; i < 2; i++) {
         int closed = g[MODEL3D_WHEELS * MODEL3D_ZONES + i] > 0;
         r->stop_impacts += closed && !r->stop_closed[i];
@@ -354,31 +394,64 @@ static void merge_peaks(const struct run3d *r, struct peaks *out)
 static int integrate(struct run3d *r, const struct keys3d *k, double t_end, double *y,
                      struct integrator_stats *st)
 {
-    static int col_ptr[MODEL3D_NY + 1], row_idx[MODEL3D_NY * MODEL3D_NY];   /* written per run */
-    double atol[MODEL3D_NY], typical[MODEL3D_NY];
-    int nnz;
-    model3d_pattern(col_ptr, row_idx, &nnz);
-    model3d_scales(k->atol, atol, typical);
+    const struct model3d *m = &r->model;
+    int fe = m->track == MODEL3D_TRACK_FE, n = fe ? model3d_fe_states(m) : MODEL3D_NY, nnz, rc;
+    int *col_ptr = NULL, *row_idx = NULL;
+    double *atol = malloc(sizeof(double) * (size_t)n), *typical = malloc(sizeof(double) * (size_t)n);
+    if (!atol || !typical) {
+        rc = error_run("out of memory");
+        goto done;
+    }
+    if (fe) {
+        if ((rc = model3d_fe_pattern(m, &col_ptr, &row_idx, &nnz)) < 0)
+            goto done;
+        model3d_fe_scales(m, k->atol, atol, typical);
+        if ((rc = model3d_fe_jac_init(&r->jac, m, col_ptr, row_idx, nnz, typical)) < 0)
+            goto done;
+    } else {
+        col_ptr = malloc(sizeof(int) * (MODEL3D_NY + 1));
+        row_idx = malloc(sizeof(int) * MODEL3D_NY * MODEL3D_NY);
+        if (!col_ptr || !row_idx) {
+            rc = error_run("out of memory");
+            goto done;
+        }
+        model3d_pattern(col_ptr, row_idx, &nnz);
+        model3d_scales(k->atol, atol, typical);
+    }
+    /* the rails (sections or FE track) RAIL_ATOL_FACTOR times, the spin rates
+     * SPIN_ATOL_FACTOR times the vehicle's tolerance */
     for (int i = MODEL3D_VEHICLE_DOF; i < MODEL3D_NQ; i++) {
         atol[i] *= RAIL_ATOL_FACTOR;
         atol[MODEL3D_NQ + i] *= RAIL_ATOL_FACTOR;
     }
+    for (int i = MODEL3D_NY; i < n; i++)
+        atol[i] *= RAIL_ATOL_FACTOR;
     for (int w = 0; w < MODEL3D_WHEELSETS; w++)
         atol[MODEL3D_NQ + MODEL3D_DOF_PER_BODY * (MODEL3D_WHEELSET_0 + w) + MODEL3D_PITCH] *=
             SPIN_ATOL_FACTOR;
     struct integrator_system sys = {
-        .n = MODEL3D_NY, .n_q = MODEL3D_NQ, .rhs = rhs3d, .col_ptr = col_ptr, .row_idx = row_idx,
+        .n = n, .n_q = MODEL3D_NQ, .rhs = rhs3d, .col_ptr = col_ptr, .row_idx = row_idx,
         .n_roots = k->events ? MODEL3D_EVENTS : 0, .roots = roots3d,
-        .nnz = nnz, .atol = atol, .typical = typical, .user = &r->model,
+        .nnz = nnz, .atol = atol, .typical = typical, .user = r, .jac = fe ? jac3d : NULL,
     };
+    /* the FE window shifts by a slab each slab length run (none at rest) */
     struct integrator_options o = {
         .t0 = 0, .t_end = t_end, .rtol = k->rtol, .dt_s = k->dt_s, .sample_dt_s = k->sample_dt_s,
-        .max_step_s = solver_keys_max_step(r->model.ground), .sample = sample3d, .sample_user = r,
-        .reinit_at_roots = k->events,
+        .max_step_s = solver_keys_max_step(m->ground), .sample = sample3d, .sample_user = r,
+        .reinit_at_roots = k->events, .remap = fe && m->speed_m_s > 0 ? remap3d : NULL,
+        .remap_dt_s = fe && m->speed_m_s > 0 ? m->fe.slab_length_m / m->speed_m_s : 0,
     };
     if (!strcmp(k->integrator, "zhai"))
-        return integrator_zhai_run(&sys, &o, y, st);
-    return integrator_cvode_run(&sys, &o, y, st);
+        rc = integrator_zhai_run(&sys, &o, y, st);
+    else
+        rc = integrator_cvode_run(&sys, &o, y, st);
+done:
+    model3d_fe_jac_release(&r->jac);
+    free(col_ptr);
+    free(row_idx);
+    free(atol);
+    free(typical);
+    return rc;
 }
 
 static int setup_indices(struct run3d *r, const struct model3d_static_info *info,
@@ -435,7 +508,7 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     struct keys3d k;
     struct integrator_stats st = {0};
     int rc, model_ready = 0;
-    double y[MODEL3D_NY];
+    double yv[MODEL3D_NY], *y = NULL;
     if (!r)
         return error_run("out of memory");
     if ((rc = read_keys(job, &k)) < 0)
@@ -448,6 +521,12 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     model_ready = 1;
     if ((rc = kvfile_check_unused(&params)) < 0)
         goto done;
+    if (r->model.track == MODEL3D_TRACK_FE && !strcmp(k.integrator, "zhai")) {
+        const struct kv_entry *e = kvfile_find(&job->keys, "integrator");
+        rc = error_input(job->keys.path, e ? e->line : 0, "integrator zhai: not on track = fe "
+                         "(its moving window restarts the integration at every slab: cvode)");
+        goto done;
+    }
     if (k.irregularity && (rc = load_irregularity(&k, job->seed, &irr)) < 0)
         goto done;
     if (k.earthquake && (rc = solver_keys_motion(job, &rec, out)) < 0)
@@ -462,7 +541,18 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
         goto done;
     r->model.speed_m_s = v;
     struct model3d_static_info info;
-    if ((rc = model3d_static_solve(&r->model, y, &info)) < 0)
+    int n_states = r->model.track == MODEL3D_TRACK_FE ? model3d_fe_states(&r->model) : MODEL3D_NY;
+    if (!(y = malloc(sizeof(double) * (size_t)n_states))) {
+        rc = error_run("out of memory");
+        goto done;
+    }
+    if ((rc = model3d_static_solve(&r->model, yv, &info)) < 0)
+        goto done;
+    if (r->model.track == MODEL3D_TRACK_FE)
+        rc = model3d_fe_static_track(&r->model, yv, y);
+    else
+        memcpy(y, yv, sizeof yv);
+    if (rc < 0)
         goto done;
     for (int j = 0; j < MODEL3D_WHEELSETS; j++)
         y[MODEL3D_DOF_PER_BODY * (MODEL3D_WHEELSET_0 + j) + MODEL3D_Y] += k.initial_lateral_m;
@@ -490,6 +580,8 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     out->jac_evals = (double)st.jac_evals;
     out->klu_fill_amd = st.klu_fill[0] > 0 ? (double)st.klu_fill[0] : NAN;     /* NaN: Zhai */
     out->klu_fill_colamd = st.klu_fill[1] > 0 ? (double)st.klu_fill[1] : NAN;
+    out->states = st.states;
+    out->jac_nnz = st.jac_nnz;
     if (rc == SOLVE3D_DIVERGED) {
         snprintf(out->status, sizeof out->status, "%s", "diverged");
         rc = r->wheel_stop < 0
@@ -523,6 +615,7 @@ done:
     irregularity_release(&irr);
     record_release(&rec);
     kvfile_release(&params);
+    free(y);
     free(r);
     return rc;
 }

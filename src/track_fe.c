@@ -24,6 +24,7 @@ static const struct kvfile_number fe_keys[] = {
     P("track_slab_thickness_m", slab_thickness), P("track_slab_density_kg_per_m3", slab_density),
     P("mortar_vertical_stiffness_n_per_m3", mortar_kv),
     P("mortar_lateral_stiffness_n_per_m3", mortar_kl), P0("mortar_damping_ns_per_m3", mortar_c),
+    P0("rail_damping_stiffness_s", rail_beta),
     P("track_fe_slabs", n_slabs), P("track_fe_elements_per_fastener", elements_per_fastener),
 };
 #undef P
@@ -97,11 +98,12 @@ static int add_spring(struct triplets *tr, const int *dof, const double *b, int 
     return RQ_OK;
 }
 
-static int add_matrix(struct triplets *tr, const int *dof, int n, const double *kmat)
+/* An element's stiffness kmat (n x n) and its stiffness-proportional damping beta kmat. */
+static int add_matrix(struct triplets *tr, const int *dof, int n, const double *kmat, double beta)
 {
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
-            int rc = trip_add(tr, dof[i], dof[j], kmat[n * i + j], 0.0);
+            int rc = trip_add(tr, dof[i], dof[j], kmat[n * i + j], beta * kmat[n * i + j]);
             if (rc < 0)
                 return rc;
         }
@@ -190,14 +192,14 @@ static int add_rail(struct track_fe *t, struct triplets *tr, const struct track_
                                 6 * L * a, 4 * L * L * a, -6 * L * a, 2 * L * L * a,
                                 -12 * a, -6 * L * a, 12 * a, -6 * L * a,
                                 6 * L * a, 2 * L * L * a, -6 * L * a, 4 * L * L * a};
-                int rc = add_matrix(tr, dof, 4, k);
+                int rc = add_matrix(tr, dof, 4, k, p->rail_beta);
                 if (rc < 0)
                     return rc;
             }
             double gj = shear * p->j_t / L;
             int dof[2] = {track_fe_dof(t, e, rail, TRACK_FE_PHI), track_fe_dof(t, e + 1, rail, TRACK_FE_PHI)};
             double k[4] = {gj, -gj, -gj, gj};
-            int rc = add_matrix(tr, dof, 2, k);
+            int rc = add_matrix(tr, dof, 2, k, p->rail_beta);
             if (rc < 0)
                 return rc;
             for (int s = 0; s < 2; s++) {
@@ -373,6 +375,12 @@ static int component(const struct track_fe *t, const struct shape *s, int rail, 
         wgt[k] = s->h[k];
     }
     return 4;
+}
+
+int track_fe_weights(const struct track_fe *t, int rail, double x, int c, int dof[4], double w[4])
+{
+    struct shape s = shape_at(t, x);
+    return component(t, &s, rail, c, dof, w);
 }
 
 void track_fe_rail_at(const struct track_fe *t, const double *q, const double *v, int rail,

@@ -44,6 +44,7 @@ enum { TRACK_FE_V, TRACK_FE_VX, TRACK_FE_W, TRACK_FE_WX, TRACK_FE_PHI };
 
 struct track_fe_params {
     double e, nu, rho, area, i_v, i_l, j_t, h_rail, w_foot, h_na;     /* rail (crh-3d.params) */
+    double rail_beta;                       /* stiffness-proportional rail damping, s */
     double kfv, cfv, kfl, cfl, a_f;                                   /* fasteners */
     double slab_length, slab_width, slab_thickness, slab_density;
     double mortar_kv, mortar_kl, mortar_c;                            /* per m^2 of slab */
@@ -79,6 +80,9 @@ void track_fe_forces(const struct track_fe *t, const double *q, const double *v,
  * displacement and roll of its centroid, u[3], and their rates ud[3] (may be NULL). */
 void track_fe_rail_at(const struct track_fe *t, const double *q, const double *v, int rail,
                       double x, double u[3], double ud[3]);
+/* The interpolation of component c (0 lateral, 1 vertical, 2 roll) of rail 'rail' at x:
+ * u_c = sum_k w[k] q[dof[k]]; returns the count (4, or 2 for the roll). */
+int track_fe_weights(const struct track_fe *t, int rail, double x, int c, int dof[4], double w[4]);
 /* Adds to f the generalised nodal forces of a load on rail 'rail' at x: lateral and
  * vertical force at the centroid and roll moment, F[3] = (F_y, F_z, M_x), through the
  * elements' shape functions (the transpose of track_fe_rail_at's interpolation, so the

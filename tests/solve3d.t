@@ -23,7 +23,7 @@ rq solve model=3d state=A speed_kmh=300 >/dev/null 2>"$RQ_TMP/err"
 check "State A without a record is bad input (exit 2)" test $? -eq 2
 rq solve model=3d state=B speed_kmh=300 duration_s=1 track=flexible >/dev/null 2>"$RQ_TMP/err"
 check "track=flexible is bad input" test $? -eq 2
-check "... and the message names the tracks there are" grep -q "expected rigid or lumped" "$RQ_TMP/err"
+check "... and the message names the tracks there are" grep -q "expected rigid, lumped or fe" "$RQ_TMP/err"
 rq solve model=3d state=B track_length_m=100 >/dev/null 2>"$RQ_TMP/err"
 check "a track length at rest is bad input" test $? -eq 2
 sed 's/^wheelset_mass_kg = 1755/wheelset_mass_kg = 0/' models/crh-3d.params >"$RQ_TMP/bad.params"

@@ -12,6 +12,7 @@
 #include "model3d_static.h"
 #include "solver.h"
 #include "tap.h"
+#include "solve3d.h"
 
 #include <lapacke.h>
 
@@ -51,27 +52,6 @@ static void test_static(void)
 }
 
 /* ---- runs through the solver ----------------------------------------------------------- */
-
-static int solve(struct peaks *p, ...)
-{
-    char *words[16];
-    int n = 0, rc = -1;
-    words[n++] = "model=3d";
-    va_list ap;
-    va_start(ap, p);
-    for (const char *w = va_arg(ap, const char *); w && n < 16; w = va_arg(ap, const char *))
-        words[n++] = (char *)w;
-    va_end(ap);
-    struct job job;
-    if (job_load(&job, NULL, n, words) == 0) {
-        peaks_init(p);
-        rc = solver_run_3d(&job, NULL, p);
-        if (rc == 0)
-            rc = kvfile_check_unused(&job.keys);
-    }
-    job_release(&job);
-    return rc;
-}
 
 /* On the smooth straight track the running wheelsets stay centred and their Q/P is
  * steady: the static tan(angle) less the spin creep of the coned contact, which pushes

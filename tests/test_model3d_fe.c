@@ -1,0 +1,249 @@
+/* test_model3d_fe.c — the 3D vehicle on the finite-element track (model3d_fe.h): the
+ * static wheel loads (weight / 8) and the track's condensed solution against its full
+ * one; the window's shift re-indexes the same track; a constant wheel load moving at low
+ * speed over the FE track (CVODE) against the static deflection at its place, fastener
+ * by fastener; at rest under the earthquake the FE and lumped tracks against each other;
+ * doubling the window. Each run is a fraction of a simulated second. */
+#include "error.h"
+#include "integrator.h"
+#include "job.h"
+#include "model3d.h"
+#include "model3d_fe.h"
+#include "model3d_static.h"
+#include "solver.h"
+#include "tap.h"
+#include "solve3d.h"
+#include "track_fe_response.h"
+
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int load(struct model3d *m, struct kvfile *kv, const char *track)
+{
+    struct model3d_options opt = {.track = track, .dampers = 1, .creep = 1};
+    memset(kv, 0, sizeof *kv);
+    return kvfile_read(kv, "models/crh-3d.params") < 0 ? -1 : model3d_init(m, kv, &opt);
+}
+
+static void test_static(void)
+{
+    struct kvfile kv;
+    struct model3d m;
+    struct model3d_static_info info;
+    double yv[MODEL3D_NY];
+    if (!ok(load(&m, &kv, "fe") == 0, "3D model on the FE track loads")) {
+        kvfile_release(&kv);
+        return;
+    }
+    int n = model3d_fe_states(&m);
+    double *y = malloc(sizeof(double) * (size_t)n);
+    int rc = y ? model3d_static_solve(&m, yv, &info) : -1;
+    ok(rc == 0 && model3d_fe_static_track(&m, yv, y) == 0,
+       "static equilibrium on the FE track (%d states): the FE rails at the wheels are the "
+       "condensed solution's", n);
+    /* the wheels share the rails: they no longer carry exactly weight / 8 each (the
+     * fasteners and slab joints stand differently under each) but their sum is the weight */
+    double want = m.vehicle_weight_n / MODEL3D_WHEELS, worst = 0, sum = 0;
+    for (int w = 0; w < MODEL3D_WHEELS && rc == 0; w++) {
+        worst = fmax(worst, fabs(info.wheels[w].p_n / want - 1));
+        sum += info.wheels[w].p_n;
+    }
+    ok(rc == 0 && fabs(sum / m.vehicle_weight_n - 1) < 1e-9 && worst < 1e-4,
+       "static wheel loads sum to the weight (%.1e) and are weight / 8 within %.2g",
+       fabs(sum / m.vehicle_weight_n - 1), worst);
+    /* the shift: the rail at x before is the rail at x - L after (all but the front slab) */
+    double L = m.fe.slab_length_m, err = 0, u0[3], u1[3];
+    double *y2 = y ? malloc(sizeof(double) * (size_t)n) : NULL;
+    if (y2 && rc == 0) {
+        memcpy(y2, y, sizeof(double) * (size_t)n);
+        model3d_fe_shift(&m, y2);
+        for (double x = L + 0.1; x < m.fe.length_m - L; x += 0.37)
+            for (int rail = 0; rail < 2; rail++) {
+                track_fe_rail_at(&m.fe, y + MODEL3D_NY, NULL, rail, x, u0, NULL);
+                track_fe_rail_at(&m.fe, y2 + MODEL3D_NY, NULL, rail, x - L, u1, NULL);
+                for (int c = 0; c < 3; c++)
+                    err = fmax(err, fabs(u0[c] - u1[c]));
+            }
+    }
+    ok(y2 && err < 1e-15 && m.fe_shifts == 1, "the window's shift by a slab re-indexes the same "
+       "rails (largest difference %.3g m)", err);
+    tap_diag("static rail deflection under the wheels: %.4f mm (condensed FE track)",
+             -yv[MODEL3D_RAIL_DOF(0, 1)] * 1e3);
+    free(y);
+    free(y2);
+    model3d_release(&m);
+    kvfile_release(&kv);
+}
+
+/* ---- a constant load moving over the track alone --------------------------------------- */
+
+struct moving {
+    const struct track_fe *t;
+    double P, x0, V, worst;
+    double *F, *q;
+    int n_samples;
+};
+
+static void load_at(const struct moving *mv, double t, double *f)
+{
+    double F[3] = {0, -mv->P, 0};
+    track_fe_add_load(mv->t, 0, mv->x0 + mv->V * t, F, f);
+}
+
+static int moving_rhs(double t, const double *y, double *ydot, void *user)
+{
+    struct moving *mv = user;
+    int n = mv->t->n_dof;
+    track_fe_forces(mv->t, y, y + n, 0.0, ydot + n);
+    load_at(mv, t, ydot + n);
+    for (int i = 0; i < n; i++) {
+        ydot[i] = y[n + i];
+        ydot[n + i] /= mv->t->mass[i];
+    }
+    return 0;
+}
+
+/* the deflection under the load against the static one with the load at that place */
+static int moving_sample(double t, const double *y, void *user)
+{
+    struct moving *mv = user;
+    int n = mv->t->n_dof;
+    memset(mv->F, 0, sizeof(double) * (size_t)n);
+    load_at(mv, t, mv->F);
+    if (track_fe_response_static(mv->t, mv->F, mv->q) < 0)
+        return -1;
+    double x = mv->x0 + mv->V * t, ud[3], us[3];
+    track_fe_rail_at(mv->t, y, NULL, 0, x, ud, NULL);
+    track_fe_rail_at(mv->t, mv->q, NULL, 0, x, us, NULL);
+    mv->worst = fmax(mv->worst, fabs(ud[1] / us[1] - 1));
+    mv->n_samples++;
+    return 0;
+}
+
+/* dq/dt = v; dv/dt from K and C's pattern */
+static int moving_pattern(const struct track_fe *t, int **cp, int **ri)
+{
+    int n = t->n_dof, k = 0;
+    *cp = malloc(sizeof(int) * (2 * (size_t)n + 1));
+    *ri = malloc(sizeof(int) * (2 * (size_t)t->nnz + 2 * (size_t)n));
+    if (!*cp || !*ri)
+        return -1;
+    for (int part = 0; part < 2; part++)
+        for (int j = 0; j < n; j++) {
+            (*cp)[part * n + j] = k;
+            if (part == 0)
+                (*ri)[k++] = j;
+            else
+                (*ri)[k++] = j;     /* dq_j/dt = v_j */
+            for (int p = t->col_ptr[j]; p < t->col_ptr[j + 1]; p++)
+                (*ri)[k++] = n + t->row_idx[p];
+        }
+    (*cp)[2 * n] = k;
+    return k;
+}
+
+static void test_moving_load(void)
+{
+    struct kvfile kv = {0};
+    struct track_fe_params p;
+    struct track_fe t;
+    if (kvfile_read(&kv, "models/crh-3d.params") < 0 || track_fe_read(&kv, &p) < 0 ||
+        track_fe_init(&t, &p, 0.75) < 0) {
+        ok(0, "FE track for the moving load");
+        kvfile_release(&kv);
+        return;
+    }
+    int n = t.n_dof, *cp = NULL, *ri = NULL;
+    struct moving mv = {.t = &t, .P = 55e3, .x0 = 0.5 * t.length_m, .V = 1.0};
+    mv.F = calloc((size_t)n, sizeof(double));
+    mv.q = calloc((size_t)n, sizeof(double));
+    double *y = calloc(2 * (size_t)n, sizeof(double)), *atol = malloc(2 * sizeof(double) * (size_t)n);
+    double *typ = malloc(2 * sizeof(double) * (size_t)n);
+    int nnz = moving_pattern(&t, &cp, &ri), rc = -1;
+    if (mv.F && mv.q && y && atol && typ && nnz > 0) {
+        load_at(&mv, 0.0, mv.F);        /* start from the static deflection: no transient */
+        rc = track_fe_response_static(&t, mv.F, y);
+        for (int i = 0; i < 2 * n; i++) {
+            atol[i] = i < n ? 1e-10 : 1e-7;
+            typ[i] = i < n ? 1e-4 : 1e-2;
+        }
+    }
+    struct integrator_system sys = {.n = 2 * n, .n_q = n, .rhs = moving_rhs, .col_ptr = cp,
+                                    .row_idx = ri, .nnz = nnz, .atol = atol, .typical = typ,
+                                    .user = &mv};
+    struct integrator_options o = {.t0 = 0, .t_end = 1.25, .rtol = 1e-6, .sample_dt_s = 0.0390625,
+                                   .sample = moving_sample, .sample_user = &mv};
+    struct integrator_stats st;
+    if (rc == 0)
+        rc = integrator_cvode_run(&sys, &o, y, &st);
+    ok(rc == 0 && mv.n_samples > 30 && mv.worst < 0.03,
+       "a 55 kN load moving at 1 m/s over two fastener spacings: the deflection under it "
+       "within %.2g %% of the static deflection at its place (%d samples, fastener and "
+       "midspan alike)", 100 * mv.worst, mv.n_samples);
+    free(mv.F);
+    free(mv.q);
+    free(y);
+    free(atol);
+    free(typ);
+    free(cp);
+    free(ri);
+    track_fe_release(&t);
+    kvfile_release(&kv);
+}
+
+/* ---- runs through the solver ------------------------------------------------------------ */
+
+static void test_runs(void)
+{
+    struct peaks fe, lumped;
+    int a = solve(&fe, "state=C", "track=fe", "record=sine:2:1", "pga_g=0.1", "duration_s=0.5", NULL);
+    int b = solve(&lumped, "state=C", "track=lumped", "record=sine:2:1", "pga_g=0.1", "duration_s=0.5", NULL);
+    ok(a == 0 && b == 0 && fabs(fe.max_qp / lumped.max_qp - 1) < 0.05,
+       "at rest, 2 Hz sine at 0.1 g for 0.5 s: max Q/P on the FE track %.4f, lumped %.4f (%+.2f %%)",
+       fe.max_qp, lumped.max_qp, 100 * (fe.max_qp / lumped.max_qp - 1));
+    double fill = fmin(fe.klu_fill_amd, fe.klu_fill_colamd);
+    ok(a == 0 && fe.states > 5000 && fe.jac_nnz > fe.states && fill >= fe.jac_nnz,
+       "the peaks row reports the system: %.0f states, %.0f nonzeros, KLU's factors %.0f (AMD) "
+       "and %.0f (COLAMD) entries: fill %.2f", fe.states, fe.jac_nnz, fe.klu_fill_amd,
+       fe.klu_fill_colamd, fill / fe.jac_nnz);
+}
+
+/* The window (track_fe_slabs, 16 slabs = 80 m) doubled: the track behind the train and
+ * its dropped slabs do not matter. State A at 300 km/h past the first shift (0.06 s). */
+static void test_window(void)
+{
+    const char *tmp = getenv("RQ_TMP");
+    char path[4096];
+    struct kvfile kv = {0};
+    snprintf(path, sizeof path, "%s/crh-3d-window32.params", tmp ? tmp : "/tmp");
+    int rc = kvfile_read(&kv, "models/crh-3d.params");
+    size_t len = 0;
+    char *text = rc < 0 ? NULL : (kvfile_set(&kv, "track_fe_slabs", "32", 0), kvfile_format(&kv, &len));
+    FILE *fp = text ? fopen(path, "w") : NULL;
+    int written = fp && fwrite(text, 1, len, fp) == len;
+    if (fp)
+        written &= fclose(fp) == 0;
+    free(text);
+    kvfile_release(&kv);
+    struct peaks p16, p32;
+    char params[4200];
+    snprintf(params, sizeof params, "params=%s", path);
+    int a = solve(&p16, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
+                  "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4", "seed=1", NULL);
+    int b = written ? solve(&p32, "state=A", "track=fe", params, "record=records/elcentro-1940-ns.rec",
+                            "pga_g=0.1", "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4",
+                            "seed=1", NULL) : -1;
+    ok(a == 0 && b == 0 && fabs(p32.max_qp / p16.max_qp - 1) < 0.01,
+       "State A, 300 km/h, 0.08 s: max Q/P %.6f on 16 slabs, %.6f on 32 (%+.3f %%; %.0f and %.0f states)",
+       p16.max_qp, p32.max_qp, 100 * (p32.max_qp / p16.max_qp - 1), p16.states, p32.states);
+}
+
+int main(void)
+{
+    test_static();
+    test_moving_load();
+    test_runs();
+    test_window();
+    return tap_done();
+}
