@@ -34,6 +34,9 @@ struct integrator_system {
     /* df/dy sparsity in CSC, diagonal included: col_ptr[n + 1], row_idx[nnz] */
     const int *col_ptr, *row_idx;
     int nnz;
+    /* optional: the Jacobian's values at (t, y), f = f(t, y), in the pattern's order
+     * (values[nnz]); NULL: coloured finite differences (integrator_cvode.c) */
+    int (*jac)(double t, const double *y, const double *f, double *values, void *user);
     const double *atol;         /* per state */
     const double *typical;      /* per state: magnitude for finite-difference steps */
     void *user;
@@ -46,10 +49,21 @@ struct integrator_options {
     double dt_s;                /* Zhai's fixed step */
     double sample_dt_s;
     long max_steps;
+    /* CVODE: the BDF order limit, 1 ... 5 (0: CVODE's 5). Orders 3-5 are not A-stable: an
+     * oscillatory mode whose damping ratio is below cos(alpha), alpha the order's
+     * stability angle (86.0, 73.4, 51.8 deg for orders 3, 4, 5), is amplified at some
+     * steps, so the error test holds the step where such a mode rings at about the
+     * tolerance; orders 1 and 2 damp every decaying mode at every step. */
+    int max_order;
     /* CVODE: restart the integration (CVodeReInit: order 1, a fresh step) at every root
      * of the system's event functions, so that no step spans the kink of a contact
      * opening or closing or of an impact (the BDF history across it is not smooth) */
     int reinit_at_roots;
+    /* CVODE: every remap_dt_s (> 0; 0: never) from t0, stop there, let remap change the
+     * state's layout in place (a moving track window shifting by a slab: the same
+     * physical state, re-indexed) and restart (CVodeReInit), after that time's samples */
+    double remap_dt_s;
+    int (*remap)(double t, double *y, void *user);
     int (*sample)(double t, const double *y, void *user);
     void *sample_user;
 };
@@ -58,9 +72,19 @@ struct integrator_stats {
     long steps, rhs_evals, jac_evals, lin_setups, newton_iters, newton_fails, error_fails;
     long root_events;
     int colours;                /* CVODE: columns groups of the FD Jacobian */
+    /* CVODE: KLU's factor entries (L + U + off-diagonal) of I - gamma J at t0 with AMD
+     * ([0]) and COLAMD ([1]), and the ordering used, the one with less fill (0 AMD,
+     * 1 COLAMD) */
+    long klu_fill[2];
+    int klu_ordering;
+    int states, jac_nnz;        /* the system's n and its pattern's nonzeros */
+    long remaps;                /* CVODE: the remaps done */
     double sample_dt_s;         /* the interval actually used */
 };
 
+/* Greedy column colouring of a CSC pattern (n columns): a colour's columns share no row.
+ * Returns the number of colours, or RQ_ERR_RUN. */
+int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, int *colour);
 int integrator_cvode_run(const struct integrator_system *sys, const struct integrator_options *opt,
                          double *y, struct integrator_stats *st);
 int integrator_zhai_run(const struct integrator_system *sys, const struct integrator_options *opt,

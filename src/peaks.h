@@ -51,6 +51,13 @@ struct peaks {
     char window[24];
     /* wheelset lateral force over the static wheel load |Q_0 - Q_1| / Pbar (indices.h) */
     double max_hp, t_max_hp_s;
+    /* CVODE's linear solver (added after max_hp): KLU's factor entries of the iteration
+     * matrix at t0 with the AMD and the COLAMD ordering; the run uses the smaller
+     * (integrator.h). Solver effort, omitted from queue results like the timing. */
+    double klu_fill_amd, klu_fill_colamd;
+    /* the solver's system (integrator.h): states and nonzeros of the Jacobian's fixed
+     * pattern (added after the KLU fill) */
+    double states, jac_nnz;
 };
 
 /* All numbers NaN, strings empty, status "ok". */

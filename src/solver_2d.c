@@ -3,7 +3,8 @@
  * Job keys read here (besides the common ones of job.h):
  *   params        parameter file (default models/crh-2d.params)
  *   integrator    cvode (default) | zhai
- *   rtol, atol    CVODE tolerances (default 1e-6, 1e-8 m for displacements)
+ *   rtol, atol    CVODE tolerances (default 1e-6, 5e-8 m for displacements)
+ *   max_order     CVODE's BDF order limit 1 ... 5 (default 2: A-stable; integrator.h)
  *   dt_s          Zhai's fixed step (default 1e-5 s)
  *   sample_dt_s   interval of the index samples (default 5e-4 s)
  *   history_dt_s  interval of the --history rows (default 5e-3 s)
@@ -134,7 +135,7 @@ static void history_row(const struct model2d *m, FILE *fp, double t, const doubl
  * numerical solution has diverged (non-finite, beyond any physical displacement, off the
  * contact table without derailing, energy from nowhere). */
 static int check_state(struct run2d *r, double t, const double *y,
-                       const struct model2d_wheel wh[MODEL2D_WHEELS], int clamped)
+                       const struct model2d_wheel wh[MODEL2D_WHEELS], int clamped, double energy)
 {
     const struct model2d *m = &r->model;
     for (int i = 0; i < m->ny; i++)
@@ -167,10 +168,10 @@ static int check_state(struct run2d *r, double t, const double *y,
     if (r->n_samples > 0)
         r->work += 0.5 * (power + r->power_prev) * (t - r->t_prev);
     else
-        r->e0 = model2d_energy(m, y);
+        r->e0 = energy;
     r->power_prev = power;
     r->t_prev = t;
-    double gain = model2d_energy(m, y) - r->e0;
+    double gain = energy - r->e0;
     r->energy_scale = fmax(r->energy_scale, fmax(fabs(r->work), fabs(gain)));
     double excess = gain - r->work;
     if (excess > ENERGY_EXCESS_SHARE * r->energy_scale + ENERGY_EXCESS_FLOOR_J) {
@@ -184,9 +185,10 @@ static int check_state(struct run2d *r, double t, const double *y,
 static int sample2d(double t, const double *y, void *user)
 {
     struct run2d *r = user;
-    struct model2d_wheel wh[MODEL2D_WHEELS];
+    struct model2d_observation ob;
+    const struct model2d_wheel *wh = ob.wheels;
     struct indices_sample s[MODEL2D_WHEELS];
-    int clamped = model2d_eval(&r->model, t, y, NULL, wh);
+    int clamped = model2d_observe(&r->model, y, &ob);
     for (int w = 0; w < MODEL2D_WHEELS; w++) {
         s[w].q_n = wh[w].q_n;
         s[w].p_n = wh[w].p_n;
@@ -197,14 +199,11 @@ static int sample2d(double t, const double *y, void *user)
     indices_add(&r->ix, t, s);
     /* bump-stop impacts: the clearance closes between two samples (an impact of the car
      * body lasts ~0.1-0.4 s, hundreds of samples) */
-    double g[MODEL2D_EVENTS];
-    model2d_events(&r->model, y, g);
-    int closed = g[MODEL2D_CONTACTS] > 0;
+    int closed = ob.stop_travel_m > 0;
     r->stop_impacts += closed && !r->stop_closed;
     r->stop_closed = closed;
-    r->max_stop_force_n = fmax(r->max_stop_force_n,
-                               model2d_connector_stop_force(&r->model, y, y + r->model.nq));
-    int verdict = check_state(r, t, y, wh, clamped);
+    r->max_stop_force_n = fmax(r->max_stop_force_n, ob.stop_force_n);
+    int verdict = check_state(r, t, y, wh, clamped, ob.energy_j);
     if (r->hist_open && r->n_samples % r->hist_every == 0)
         history_row(&r->model, r->hist.fp, t, y, wh);
     r->n_samples++;
@@ -213,9 +212,24 @@ static int sample2d(double t, const double *y, void *user)
 
 /* ---- job keys ---------------------------------------------------------------------- */
 
+/* BDF order limit: 2. The wheelset's bounce and roll on the rail pads (64 and 67 Hz,
+ * damping ratio 0.12-0.14) and its lateral mode on the bristles (29 Hz, 0.019) lie
+ * outside the stability sectors of orders 4-5 and 3 (integrator.h); at orders up to 5
+ * the step stayed at 2.2-2.5 ms whatever the motion's amplitude, rtol or atol, the
+ * error estimate led by the wheelset's roll and bounce, and a looser atol only let
+ * the ringing grow (max Q/P +54 % at atol 1e-6). A-stable BDF2 damps them: the step
+ * follows the tolerance (tests/test_solve2d.c). */
+#define MAX_ORDER_DEFAULT 2
+/* Displacement tolerance: 5e-8 m. With BDF2 against rtol 1e-9 / atol 1e-11 (El Centro 0.05
+ * and 0.35 g, Kobe Kakogawa 0.25 g, sine:5:1 0.2 g) max Q/P, its 0.05 s value and
+ * Delta P / Pbar stay within 0.6 %; at 1e-7 m Delta P / Pbar of El Centro 0.05 g was 1.1 %
+ * off. */
+#define ATOL_DEFAULT_M 5e-8
+
 struct keys2d {
     const char *integrator;
     double rtol, atol, dt_s, sample_dt_s, history_dt_s, tail_s;
+    long max_order;
     struct model2d_options opt;
 };
 
@@ -223,9 +237,9 @@ static int read_keys(struct job *job, struct keys2d *k)
 {
     struct kvfile *kv = &job->keys;
     int rc;
-    *k = (struct keys2d){.integrator = "cvode", .rtol = 1e-6, .atol = 1e-8, .dt_s = 1e-5,
+    *k = (struct keys2d){.integrator = "cvode", .rtol = 1e-6, .atol = ATOL_DEFAULT_M, .dt_s = 1e-5,
                          .sample_dt_s = 5e-4, .history_dt_s = 5e-3, .tail_s = 0,
-                         .opt = {.friction = 1, .dampers = 1}};
+                         .max_order = MAX_ORDER_DEFAULT, .opt = {.friction = 1, .dampers = 1}};
     if ((rc = kvfile_get_string(kv, "integrator", &k->integrator, 0)) < 0)
         return rc;
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))
@@ -239,6 +253,11 @@ static int read_keys(struct job *job, struct keys2d *k)
         return rc;
     if (k->tail_s < 0)
         return error_input(kv->path, kvfile_find(kv, "tail_s")->line, "tail_s must be >= 0");
+    if ((rc = kvfile_get_long(kv, "max_order", &k->max_order, 0)) < 0)
+        return rc;
+    if (k->max_order < 1 || k->max_order > 5)
+        return error_input(kv->path, kvfile_find(kv, "max_order")->line,
+                           "max_order = %ld: expected 1 ... 5", k->max_order);
     if ((rc = kvfile_get_string(kv, "slab", &k->opt.slab, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "tread", &k->opt.tread, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.wheel_profile, 0)) < 0 ||
@@ -278,7 +297,8 @@ static int integrate(struct run2d *r, const struct keys2d *k, double t_end, doub
     };
     struct integrator_options o = {
         .t0 = 0, .t_end = t_end, .rtol = k->rtol, .dt_s = k->dt_s, .sample_dt_s = k->sample_dt_s,
-        .max_step_s = solver_keys_max_step(m->ground), .sample = sample2d, .sample_user = r,
+        .max_step_s = solver_keys_max_step(m->ground), .max_order = (int)k->max_order,
+        .sample = sample2d, .sample_user = r,
     };
     if (!strcmp(k->integrator, "zhai"))
         return integrator_zhai_run(&sys, &o, y, st);
@@ -335,6 +355,10 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
     out->steps = (double)st.steps;
     out->rhs_evals = (double)st.rhs_evals;
     out->jac_evals = (double)st.jac_evals;
+    out->klu_fill_amd = st.klu_fill[0] > 0 ? (double)st.klu_fill[0] : NAN;     /* NaN: Zhai */
+    out->klu_fill_colamd = st.klu_fill[1] > 0 ? (double)st.klu_fill[1] : NAN;
+    out->states = st.states;
+    out->jac_nnz = st.jac_nnz;
     if (rc == SOLVE2D_DIVERGED)
         rc = error_run("%s (%s integrator%s)", r.diverged, k.integrator,
                        strcmp(k.integrator, "zhai") ? "" : ": try a smaller dt_s");

@@ -12,6 +12,7 @@
 #include "model3d_static.h"
 #include "solver.h"
 #include "tap.h"
+#include "solve3d.h"
 
 #include <lapacke.h>
 
@@ -75,27 +76,6 @@ static void test_static(void)
 }
 
 /* ---- runs through the solver ----------------------------------------------------------- */
-
-static int solve(struct peaks *p, ...)
-{
-    char *words[16];
-    int n = 0, rc = -1;
-    words[n++] = "model=3d";
-    va_list ap;
-    va_start(ap, p);
-    for (const char *w = va_arg(ap, const char *); w && n < 16; w = va_arg(ap, const char *))
-        words[n++] = (char *)w;
-    va_end(ap);
-    struct job job;
-    if (job_load(&job, NULL, n, words) == 0) {
-        peaks_init(p);
-        rc = solver_run_3d(&job, NULL, p);
-        if (rc == 0)
-            rc = kvfile_check_unused(&job.keys);
-    }
-    job_release(&job);
-    return rc;
-}
 
 /* On the smooth straight track the running wheelsets stay centred and their Q/P is
  * steady: the static tan(angle) less the spin creep of the coned contact, which pushes
@@ -896,6 +876,25 @@ static void test_convergence(void)
     }
 }
 
+/* The default tolerances per state kind (solver_3d.c: 3e-8 m on the vehicle, ten times
+ * that on the rails and on the wheelsets' spin rates) on the lumped track at 300 km/h against rtol 1e-7 / atol 1e-9: the
+ * indices within 1 %. */
+static void test_tolerance_kinds(void)
+{
+    struct peaks a, b;
+    int rc = solve(&a, "state=A", "speed_kmh=300", "seed=1", "record=sine:5:2", "pga_g=0.1",
+                   "duration_s=2", "irregularity_peak_mm=4", "track=lumped", NULL);
+    rc |= solve(&b, "state=A", "speed_kmh=300", "seed=1", "record=sine:5:2", "pga_g=0.1",
+                "duration_s=2", "irregularity_peak_mm=4", "track=lumped", "rtol=1e-7", "atol=1e-9", NULL);
+    double d_raw = fabs(a.max_qp / b.max_qp - 1), d_005 = fabs(a.max_qp_005 / b.max_qp_005 - 1);
+    double d_unl = fabs(a.max_unloading / b.max_unloading - 1);
+    ok(rc == 0 && d_raw < 0.01 && d_005 < 0.01 && d_unl < 0.01,
+       "lumped track, 300 km/h, 0.1 g, default tolerances per state kind against rtol 1e-7 / atol "
+       "1e-9: max Q/P %.4f / %.4f (%.2f %%), 0.05 s rule %.4f / %.4f (%.2f %%), Delta P / Pbar "
+       "%.4f / %.4f (%.2f %%); %.0f / %.0f steps", a.max_qp, b.max_qp, 100 * d_raw, a.max_qp_005,
+       b.max_qp_005, 100 * d_005, a.max_unloading, b.max_unloading, 100 * d_unl, a.steps, b.steps);
+}
+
 /* The two integrators on the same irregular-track earthquake run. */
 static void test_integrators(void)
 {
@@ -929,6 +928,7 @@ int main(void)
     test_superposition();
     test_integrators();
     test_convergence();
+    test_tolerance_kinds();
     test_against_2d();
     return tap_done();
 }
