@@ -79,6 +79,7 @@ struct integrator_stats {
     int klu_ordering;
     int states, jac_nnz;        /* the system's n and its pattern's nonzeros */
     long remaps;                /* CVODE: the remaps done */
+    double klu_cpu_s;           /* CVODE: process CPU time in KLU's setups and solves */
     double sample_dt_s;         /* the interval actually used */
 };
 

@@ -23,6 +23,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 struct cv_user {
     const struct integrator_system *sys;
@@ -203,6 +204,47 @@ static int emit_samples(void *mem, const struct integrator_options *opt, double 
     }
 }
 
+/* KLU's share of the run: the linear solver's setup (factorisation) and solve timed in
+ * process CPU time by wrappers around SUNLinSol_KLU's own operations, kept here while
+ * one run is in progress (the program runs one integration at a time). */
+static struct {
+    int (*setup)(SUNLinearSolver, SUNMatrix);
+    int (*solve)(SUNLinearSolver, SUNMatrix, N_Vector, N_Vector, realtype);
+    double cpu_s;
+} klu_clock;
+
+static double process_cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int timed_setup(SUNLinearSolver S, SUNMatrix A)
+{
+    double t0 = process_cpu_s();
+    int rc = klu_clock.setup(S, A);
+    klu_clock.cpu_s += process_cpu_s() - t0;
+    return rc;
+}
+
+static int timed_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
+{
+    double t0 = process_cpu_s();
+    int rc = klu_clock.solve(S, A, x, b, tol);
+    klu_clock.cpu_s += process_cpu_s() - t0;
+    return rc;
+}
+
+static void time_klu(SUNLinearSolver ls)
+{
+    klu_clock.setup = ls->ops->setup;
+    klu_clock.solve = ls->ops->solve;
+    klu_clock.cpu_s = 0;
+    ls->ops->setup = timed_setup;
+    ls->ops->solve = timed_solve;
+}
+
 /* The counters since the last CVodeInit / CVodeReInit, added to *st (which a restart
  * at a root would otherwise lose). */
 static int collect_stats(void *mem, struct cv_user *u, struct integrator_stats *st)
@@ -223,6 +265,7 @@ static int collect_stats(void *mem, struct cv_user *u, struct integrator_stats *
     st->error_fails += efails;
     st->rhs_evals = u->rhs_calls;
     st->colours = u->n_colours;
+    st->klu_cpu_s = klu_clock.cpu_s;
     return RQ_OK;
 }
 
@@ -302,6 +345,7 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
     }
     if (choose_ordering(opt->t0, y, &u, J, st->klu_fill) < 0)
         goto fail;
+    time_klu(ls);
     st->klu_ordering = st->klu_fill[0] <= st->klu_fill[1] ? 0 : 1;
     if (check(SUNLinSol_KLUSetOrdering(ls, st->klu_ordering), "SUNLinSol_KLUSetOrdering") < 0)
         goto fail;

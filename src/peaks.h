@@ -57,6 +57,9 @@ struct peaks {
     /* the solver's system (integrator.h): states and nonzeros of the Jacobian's fixed
      * pattern (added after the KLU fill) */
     double states, jac_nnz;
+    /* CVODE: CPU time in KLU's factorisations and solves (s); timing, omitted from queue
+     * results like cpu_s */
+    double klu_cpu_s;
 };
 
 /* All numbers NaN, strings empty, status "ok". */

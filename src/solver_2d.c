@@ -359,6 +359,7 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
     out->klu_fill_colamd = st.klu_fill[1] > 0 ? (double)st.klu_fill[1] : NAN;
     out->states = st.states;
     out->jac_nnz = st.jac_nnz;
+    out->klu_cpu_s = strcmp(k.integrator, "zhai") ? st.klu_cpu_s : NAN;
     if (rc == SOLVE2D_DIVERGED)
         rc = error_run("%s (%s integrator%s)", r.diverged, k.integrator,
                        strcmp(k.integrator, "zhai") ? "" : ": try a smaller dt_s");

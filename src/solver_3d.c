@@ -582,6 +582,7 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     out->klu_fill_colamd = st.klu_fill[1] > 0 ? (double)st.klu_fill[1] : NAN;
     out->states = st.states;
     out->jac_nnz = st.jac_nnz;
+    out->klu_cpu_s = strcmp(k.integrator, "zhai") ? st.klu_cpu_s : NAN;
     if (rc == SOLVE3D_DIVERGED) {
         snprintf(out->status, sizeof out->status, "%s", "diverged");
         rc = r->wheel_stop < 0
