@@ -152,6 +152,25 @@ sensitivity: deps
 	$(BUILD)/railquake run sensitivity; status=$$?; \
 	$(BUILD)/railquake reduce sensitivity && exit $$status
 
+# Vertical shaking: the threshold with and without the vertical component
+# (jobs/vertical.campaign: El Centro RSN6 180 alone and with its UP component;
+# jobs/vertical-ratio.campaign: the six paper records with a vertical of 2/3 of the
+# horizontal) into results/vertical/ and results/vertical-ratio/.
+vertical: deps
+	$(MAKE) all
+	$(BUILD)/railquake plan jobs/vertical.campaign
+	$(BUILD)/railquake plan jobs/vertical-ratio.campaign
+	$(BUILD)/railquake run vertical; s1=$$?; $(BUILD)/railquake run vertical-ratio; s2=$$?; \
+	$(BUILD)/railquake reduce vertical && $(BUILD)/railquake reduce vertical-ratio && \
+	exit $$((s1 | s2))
+
+# The paper's 50 gal explained (jobs/paper-gap.campaign: El Centro and Tianjin, both 2D
+# sets, cumulative steps toward a lower threshold) into results/paper-gap/{steps.csv,report.html}.
+paper-gap: deps
+	$(MAKE) all
+	$(BUILD)/railquake plan jobs/paper-gap.campaign
+	$(BUILD)/railquake run paper-gap; status=$$?; $(BUILD)/railquake reduce paper-gap && exit $$status
+
 install: $(BUILD)/railquake
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/railquake \
 	  $(DESTDIR)$(PREFIX)/share/man/man1
@@ -163,5 +182,5 @@ clean:
 	rm -rf build build-asan build-fuzz
 
 .PHONY: all tests check asan fuzz fuzz-build bench deps test demo paper paper3d fragility limitcurve \
-        sensitivity install clean
+        sensitivity vertical paper-gap install clean
 .DELETE_ON_ERROR:

@@ -132,6 +132,10 @@ struct model2d {
     char name[64];
     /* excitation: lateral ground acceleration, m/s^2 (NULL: none) */
     const struct record *ground;
+    /* vertical ground acceleration (up positive) = ground_z_factor * ground_z(t), m/s^2,
+     * on every vertical DOF as -m a_z(t) (NULL: none) */
+    const struct record *ground_z;
+    double ground_z_factor;
 };
 
 /* Per lumped wheel outputs, forces per REAL wheel (divided by n_w), in the frame of

@@ -18,6 +18,12 @@ static int headline(const struct sensitivity_row *r, enum threshold_index basis)
            fabs(r->base->limit - THRESHOLD_WARNING_QP) < 1e-12;
 }
 
+/* A bar of the tornado: both sides and the base have a threshold. */
+static int bar(const struct sensitivity_row *r)
+{
+    return !isnan(r->swing_gal) && !isnan(r->mid.gal);
+}
+
 static int same_set(const struct sensitivity_row *a, const struct sensitivity_row *b)
 {
     return !strcmp(a->base->model, b->base->model) && !strcmp(a->low->base, b->low->base) &&
@@ -45,7 +51,7 @@ static size_t find_panels(const struct sensitivity *s, enum threshold_index basi
             p[n++] = (struct panel){i, i + 1, 0};
         else
             p[n - 1].last = i + 1;
-        p[n - 1].bars += !isnan(s->rows[i].swing_gal);
+        p[n - 1].bars += bar(&s->rows[i]);
     }
     return n;
 }
@@ -68,7 +74,7 @@ static int draw_data(FILE *fp, void *ctx)
             int y = 0, any = 0;
             for (size_t i = d->p[k].first; i < d->p[k].last; i++) {
                 const struct sensitivity_row *r = &d->s->rows[i];
-                if (!headline(r, d->basis) || isnan(r->swing_gal))
+                if (!headline(r, d->basis) || !bar(r))
                     continue;
                 y++;
                 fprintf(fp, "%d %.10g %.10g\n", y, r->mid.gal, side ? r->hi.gal : r->lo.gal);
@@ -113,7 +119,7 @@ static void draw_script(FILE *gp, const char *dat_path, void *ctx)
         int y = 0;
         for (size_t i = p->first; i < p->last; i++) {
             const struct sensitivity_row *r = &d->s->rows[i];
-            if (!headline(r, d->basis) || isnan(r->swing_gal))
+            if (!headline(r, d->basis) || !bar(r))
                 continue;
             char label[1200];
             snprintf(label, sizeof label, "%s %s / %s", r->low->name, r->low->value, r->high->value);

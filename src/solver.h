@@ -20,6 +20,17 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out);
 int solver_keys_switch(struct kvfile *kv, const char *key, int *out);
 int solver_keys_positive(struct kvfile *kv, const char *key, double *out);
 int solver_keys_motion(struct job *job, struct record *rec, struct peaks *out);
+/* The optional vertical component of a job, with its horizontal rec already loaded and
+ * scaled: 'vertical = RECORD' ('none': no vertical; a manifest or file, cut as the
+ * horizontal one and scaled
+ * by the horizontal's own factor, so the recorded V/H ratio is kept) into *vrec, *src =
+ * vrec and *factor the scale; or 'vertical_ratio = R' (0 ... 2; 2/3 is the usual ratio
+ * of vertical to horizontal peak ground acceleration when a record has no vertical
+ * component, e.g. Eurocode 8's 0.9 of type 1 rounded to the older 2/3 rule): *src = rec,
+ * *factor = R. Neither: *src = NULL. Both, or R out of range: bad input. rec = NULL:
+ * only check the keys. */
+int solver_keys_vertical(struct job *job, const struct record *rec, struct record *vrec,
+                         const struct record **src, double *factor);
 /* The bounds of a run, checked before it starts (chosen; each value outside is an input
  * error naming the key's FILE:LINE): rtol in [1e-12, 1e-2], atol in [1e-14, 1e-3] m;
  * Zhai's dt_s in [1e-7, 1e-4] s (its stability limit on these models is about 1e-4 s:

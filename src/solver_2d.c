@@ -13,6 +13,8 @@
  *   friction      on | off               dampers on | off    (energy checks)
  *   bump_stop     rubber | steel | none  (default: the params file)
  *   tail_s        free vibration after the record (default 0)
+ *   vertical      a vertical record (manifest or file), scaled as the horizontal one
+ *   vertical_ratio  or the vertical as R times the horizontal (solver.h; default none)
  * Flow: params -> model -> record (scaled to pga_g) and its intensity measures ->
  * static equilibrium -> integration from it -> indices -> peaks (and history).
  * Every sample is checked (check_state): a wheel that has derailed by the physical
@@ -163,8 +165,10 @@ static int check_state(struct run2d *r, double t, const double *y,
     }
     /* W = integral of the base excitation's power -a_g sum m_y v_y (trapezoid) */
     double ag = m->ground ? record_accel_at(m->ground, t) : 0.0, power = 0.0;
+    double az = m->ground_z ? m->ground_z_factor * record_accel_at(m->ground_z, t) : 0.0;
     for (int b = 0; b < m->n_bodies; b++)
-        power -= ag * m->mass[3 * b] * y[m->nq + 3 * b];
+        power -= ag * m->mass[3 * b] * y[m->nq + 3 * b] +
+                 az * m->mass[3 * b + MODEL2D_Z] * y[m->nq + 3 * b + MODEL2D_Z];
     if (r->n_samples > 0)
         r->work += 0.5 * (power + r->power_prev) * (t - r->t_prev);
     else
@@ -268,7 +272,9 @@ static int read_keys(struct job *job, struct keys2d *k)
         return rc;
     if (!job->record)
         return error_input(kv->path, 0, "model 2d needs a record (a manifest or sine:CYCLES:FREQ_HZ)");
-    return RQ_OK;
+    const struct record *src = NULL;
+    double factor = 0;
+    return solver_keys_vertical(job, NULL, NULL, &src, &factor);
 }
 
 int solver_read_keys_2d(struct job *job)
@@ -308,7 +314,7 @@ static int integrate(struct run2d *r, const struct keys2d *k, double t_end, doub
 int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
 {
     struct kvfile params = {0};
-    struct record rec = {0};
+    struct record rec = {0}, vrec = {0};
     struct run2d r = {0};
     struct keys2d k;
     struct integrator_stats st = {0};
@@ -324,7 +330,9 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
     if ((rc = model2d_init(&r.model, &params, &k.opt)) < 0)
         goto done;
     model_ready = 1;
-    if ((rc = kvfile_check_unused(&params)) < 0 || (rc = solver_keys_motion(job, &rec, out)) < 0)
+    if ((rc = kvfile_check_unused(&params)) < 0 || (rc = solver_keys_motion(job, &rec, out)) < 0 ||
+        (rc = solver_keys_vertical(job, &rec, &vrec, &r.model.ground_z,
+                                   &r.model.ground_z_factor)) < 0)
         goto done;
     double t_end = isnan(job->duration_s) ? record_duration_s(&rec) + k.tail_s : job->duration_s;
     struct solver_limits lim = {k.integrator, k.rtol, k.atol, k.dt_s, k.sample_dt_s, k.history_dt_s,
@@ -382,6 +390,7 @@ done:
     if (model_ready)
         model2d_release(&r.model);
     record_release(&rec);
+    record_release(&vrec);
     kvfile_release(&params);
     return rc;
 }

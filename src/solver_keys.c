@@ -122,3 +122,47 @@ int solver_keys_motion(struct job *job, struct record *rec, struct peaks *out)
     out->si_cm = 100.0 * im.si_m;
     return RQ_OK;
 }
+
+int solver_keys_vertical(struct job *job, const struct record *rec, struct record *vrec,
+                         const struct record **src, double *factor)
+{
+    const char *spec = NULL;
+    double ratio = NAN;
+    *src = NULL;
+    *factor = 0;
+    int rc = kvfile_get_string(&job->keys, "vertical", &spec, 0);
+    if (rc >= 0)
+        rc = kvfile_get_double(&job->keys, "vertical_ratio", &ratio, 0);
+    if (rc < 0)
+        return rc;
+    if (spec && !strcmp(spec, "none"))
+        spec = NULL;    /* a campaign axis "none, RECORD": with and without */
+    if (spec && !isnan(ratio))
+        return error_input(job->keys.path, kvfile_find(&job->keys, "vertical_ratio")->line,
+                           "give vertical or vertical_ratio, not both");
+    if (!isnan(ratio) && !(ratio >= 0 && ratio <= 2))
+        return error_input(job->keys.path, kvfile_find(&job->keys, "vertical_ratio")->line,
+                           "vertical_ratio = %g: expected 0 ... 2", ratio);
+    if (!rec)
+        return RQ_OK;   /* the keys' check alone (before any work) */
+    if (!isnan(ratio)) {
+        *src = ratio > 0 ? rec : NULL;
+        *factor = ratio;
+        return RQ_OK;
+    }
+    if (!spec)
+        return RQ_OK;
+    /* the horizontal's own scale: its scaled peak over its peak as recorded */
+    struct record raw = {0};
+    struct record_options ropt = {.trim_s = job->duration_s, .use_cut = 1};
+    rc = record_load(&raw, job->record, &ropt);
+    double peak = rc < 0 ? 0 : record_pga(&raw, NULL, NULL);
+    record_release(&raw);
+    if (rc == RQ_OK)
+        rc = record_load(vrec, spec, &ropt);
+    if (rc < 0)
+        return rc;
+    *src = vrec;
+    *factor = peak > 0 ? record_pga(rec, NULL, NULL) / peak : 1.0;
+    return RQ_OK;
+}
