@@ -94,6 +94,11 @@ int job_compute_id(struct job *job)
     if (job->record && stochastic_site(job->record, site, sizeof site) &&
         (rc = hash_file(&h, site, 0)) < 0)
         return rc;
+    /* and the vertical component's manifest (solver.h solver_keys_vertical) */
+    const struct kv_entry *vertical = kvfile_find(&job->keys, "vertical");
+    if (vertical && record_spec_is_manifest(vertical->value) &&
+        (rc = hash_file(&h, vertical->value, 0)) < 0)
+        return rc;
     snprintf(job->id, sizeof job->id, "j%015llx", (unsigned long long)(h >> 4));
     return RQ_OK;
 }

@@ -33,6 +33,14 @@ rq solve model=2d record=sine:1:0.02 pga_g=0.05 vertical_ratio=2.5 >/dev/null 2>
 check "vertical_ratio = 2.5: exit 2" [ $? -eq 2 ]
 rq solve model=3d state=C record=sine:1:1 pga_g=0.05 vertical_ratio=1 >/dev/null 2>err
 check "the 3D model has no vertical base motion: exit 2" [ $? -eq 2 ]
+# the vertical manifest's content enters the job ID, as the record's does
+mkdir -p jobs v
+printf 'name = v\nfile = v.dat\nunits = g\ndt = 0.01\n' >v/v.rec
+printf 'name = i\nmodel = 2d\nrecords = sine:1:1\npga_g = 0.05\nsolver.vertical = v/v.rec\n' >jobs/i.campaign
+id1=$(rq plan --dry-run jobs/i.campaign 2>/dev/null | grep -o '^j[0-9a-f]*' | head -n 1)
+printf 'name = v\nfile = v.dat\nunits = gal\ndt = 0.01\n' >v/v.rec
+id2=$(rq plan --dry-run jobs/i.campaign 2>/dev/null | grep -o '^j[0-9a-f]*' | head -n 1)
+check "another vertical manifest is another job (ID $id1, then $id2)" sh -c "[ -n '$id1' ] && [ -n '$id2' ] && [ '$id1' != '$id2' ]"
 if [ -n "$RQ_SHARED" ]; then
     ln -s "$RQ_TOP/records" records
     out=$(RAILQUAKE_RECORDS="$RQ_SHARED" rq solve model=2d record=records/elcentro-1940-rsn6-180.rec \
