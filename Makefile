@@ -143,6 +143,18 @@ limitcurve: deps
 	$(BUILD)/railquake reduce limitcurve $(LIMITCURVE_LIMITS) --refine --refine-tol 4% \
 	  --refine-bases max_qp,max_unloading,max_lift_mm --keep-going && exit $$status
 
+# The limit curves of the 3D model at 0 and 300 km/h (jobs/limitcurve3d-0.campaign,
+# jobs/limitcurve3d-300.campaign: 8 frequencies over 0.3-3 Hz, crh-3d, State C) into
+# results/limitcurve3d-0/ and results/limitcurve3d-300/.
+limitcurve3d: deps
+	$(MAKE) all
+	status=0; for v in 0 300; do \
+	  $(BUILD)/railquake plan jobs/limitcurve3d-$$v.campaign && \
+	  { $(BUILD)/railquake run limitcurve3d-$$v --timeout 60 || status=1; } && \
+	  $(BUILD)/railquake reduce limitcurve3d-$$v $(LIMITCURVE_LIMITS) --refine --refine-tol 8% \
+	    --refine-bases max_qp,max_unloading,max_lift_mm --keep-going --timeout 60 || exit 1; \
+	done; exit $$status
+
 # What the threshold depends on (jobs/sensitivity.campaign: the six paper records, both 2D
 # parameter sets, 13 chosen values each set low and high one at a time, the ladder up to
 # Q/P 0.20) into results/sensitivity/{sensitivity.csv,fig_tornado.svg,report.html}.
@@ -182,5 +194,5 @@ clean:
 	rm -rf build build-asan build-fuzz
 
 .PHONY: all tests check asan fuzz fuzz-build bench deps test demo paper paper3d fragility limitcurve \
-        sensitivity vertical paper-gap install clean
+        sensitivity vertical paper-gap limitcurve3d install clean
 .DELETE_ON_ERROR:
