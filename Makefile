@@ -143,6 +143,18 @@ limitcurve: deps
 	$(BUILD)/railquake reduce limitcurve $(LIMITCURVE_LIMITS) --refine --refine-tol 4% \
 	  --refine-bases max_qp,max_unloading,max_lift_mm --keep-going && exit $$status
 
+# The limit curves of the 3D model at 0 and 300 km/h (jobs/limitcurve3d-0.campaign,
+# jobs/limitcurve3d-300.campaign: 8 frequencies over 0.3-3 Hz, crh-3d, State C) into
+# results/limitcurve3d-0/ and results/limitcurve3d-300/.
+limitcurve3d: deps
+	$(MAKE) all
+	status=0; for v in 0 300; do \
+	  $(BUILD)/railquake plan jobs/limitcurve3d-$$v.campaign && \
+	  { $(BUILD)/railquake run limitcurve3d-$$v --timeout 60 || status=1; } && \
+	  $(BUILD)/railquake reduce limitcurve3d-$$v $(LIMITCURVE_LIMITS) --refine --refine-tol 8% \
+	    --refine-bases max_qp,max_unloading,max_lift_mm --keep-going --timeout 60 || exit 1; \
+	done; exit $$status
+
 # What the threshold depends on (jobs/sensitivity.campaign: the six paper records, both 2D
 # parameter sets, 13 chosen values each set low and high one at a time, the ladder up to
 # Q/P 0.20) into results/sensitivity/{sensitivity.csv,fig_tornado.svg,report.html}.
@@ -151,6 +163,25 @@ sensitivity: deps
 	$(BUILD)/railquake plan jobs/sensitivity.campaign
 	$(BUILD)/railquake run sensitivity; status=$$?; \
 	$(BUILD)/railquake reduce sensitivity && exit $$status
+
+# Vertical shaking: the threshold with and without the vertical component
+# (jobs/vertical.campaign: El Centro RSN6 180 alone and with its UP component;
+# jobs/vertical-ratio.campaign: the six paper records with a vertical of 2/3 of the
+# horizontal) into results/vertical/ and results/vertical-ratio/.
+vertical: deps
+	$(MAKE) all
+	$(BUILD)/railquake plan jobs/vertical.campaign
+	$(BUILD)/railquake plan jobs/vertical-ratio.campaign
+	$(BUILD)/railquake run vertical; s1=$$?; $(BUILD)/railquake run vertical-ratio; s2=$$?; \
+	$(BUILD)/railquake reduce vertical && $(BUILD)/railquake reduce vertical-ratio && \
+	exit $$((s1 | s2))
+
+# The paper's 50 gal explained (jobs/paper-gap.campaign: El Centro and Tianjin, both 2D
+# sets, cumulative steps toward a lower threshold) into results/paper-gap/{steps.csv,report.html}.
+paper-gap: deps
+	$(MAKE) all
+	$(BUILD)/railquake plan jobs/paper-gap.campaign
+	$(BUILD)/railquake run paper-gap; status=$$?; $(BUILD)/railquake reduce paper-gap && exit $$status
 
 install: $(BUILD)/railquake
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/railquake \
@@ -163,5 +194,5 @@ clean:
 	rm -rf build build-asan build-fuzz
 
 .PHONY: all tests check asan fuzz fuzz-build bench deps test demo paper paper3d fragility limitcurve \
-        sensitivity install clean
+        sensitivity vertical paper-gap limitcurve3d install clean
 .DELETE_ON_ERROR:
