@@ -44,8 +44,9 @@ static void sleep_wall(double seconds)
         ;
 }
 
-/* Burn 'seconds' of this process's CPU time. */
-static void spin_cpu(double seconds)
+/* Burn 'seconds' of this process's CPU time; returns the busy work's sum (read, so that
+ * no compiler drops the loop or warns about it). */
+static double spin_cpu(double seconds)
 {
     struct timespec t0, t;
     volatile double sink = 0.0;
@@ -55,6 +56,7 @@ static void spin_cpu(double seconds)
             sink += 1e-9 * (double)i;
         clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     } while ((double)(t.tv_sec - t0.tv_sec) + 1e-9 * (double)(t.tv_nsec - t0.tv_nsec) < seconds);
+    return sink;
 }
 
 static long attempt_number(void)
@@ -194,7 +196,7 @@ int testjob_run(struct job *job, struct peaks *out)
     if (sleep_s > 0)
         sleep_wall(sleep_s);
     if (k.spin_s > 0)
-        spin_cpu(k.spin_s);
+        (void)spin_cpu(k.spin_s);
     if (!strcmp(mode, "ok") || !strcmp(mode, "sleep")) {
         /* fall through to the row */
     } else if (!strcmp(mode, "segv")) {
