@@ -37,6 +37,10 @@ struct integrator_system {
     /* optional: the Jacobian's values at (t, y), f = f(t, y), in the pattern's order
      * (values[nnz]); NULL: coloured finite differences (integrator_cvode.c) */
     int (*jac)(double t, const double *y, const double *f, double *values, void *user);
+    /* optional: rate_of[i] the state that is dy_i/dt exactly (-1: none), for each state:
+     * CVODE then solves its linear systems reduced by these kinematic rows
+     * (linsol_reduced.h); NULL: KLU on the whole iteration matrix */
+    const int *rate_of;
     const double *atol;         /* per state */
     const double *typical;      /* per state: magnitude for finite-difference steps */
     void *user;
@@ -64,6 +68,12 @@ struct integrator_options {
      * physical state, re-indexed) and restart (CVodeReInit), after that time's samples */
     double remap_dt_s;
     int (*remap)(double t, double *y, void *user);
+    /* CVODE: > 0: a fresh Jacobian and factorisation at least every jac_max_age_s of
+     * simulated time (the setup frequency set after each step to this age over the step,
+     * at least one step, at most CVODE's defaults of 20 steps between setups and 51
+     * between Jacobians): for a Jacobian that goes stale with time itself, as a moving
+     * load's coupling to a mesh; 0: CVODE's step-count heuristics alone */
+    double jac_max_age_s;
     int (*sample)(double t, const double *y, void *user);
     void *sample_user;
 };
@@ -72,11 +82,12 @@ struct integrator_stats {
     long steps, rhs_evals, jac_evals, lin_setups, newton_iters, newton_fails, error_fails;
     long root_events;
     int colours;                /* CVODE: columns groups of the FD Jacobian */
-    /* CVODE: KLU's factor entries (L + U + off-diagonal) of I - gamma J at t0 with AMD
-     * ([0]) and COLAMD ([1]), and the ordering used, the one with less fill (0 AMD,
+    /* CVODE: KLU's factor entries (L + U + off-diagonal) of I - gamma J at t0 (reduced
+     * by the kinematic rows with rate_of: of the reduced matrix, of order klu_order) with
+     * AMD ([0]) and COLAMD ([1]), and the ordering used, the one with less fill (0 AMD,
      * 1 COLAMD) */
     long klu_fill[2];
-    int klu_ordering;
+    int klu_ordering, klu_order;
     int states, jac_nnz;        /* the system's n and its pattern's nonzeros */
     long remaps;                /* CVODE: the remaps done */
     double klu_cpu_s;           /* CVODE: process CPU time in KLU's setups and solves */

@@ -7,10 +7,13 @@
  * colour (greedy, in column order); one extra right-hand side per colour gives all
  * their columns: J(:, j) = (f(y + h_j e_j) - f(y)) / h_j with h_j = sqrt(eps)
  * max(|y_j|, typical_j), rounded so that y_j + h_j - y_j is exact.
- * KLU's fill-reducing ordering is chosen by measured fill (choose_ordering).
+ * KLU's fill-reducing ordering is chosen by measured fill (choose_ordering). With the
+ * system's rate_of, the linear systems are solved reduced by their kinematic rows
+ * (linsol_reduced.h), exactly, at a fraction of the factorisation's cost.
  * Every SUNDIALS call's flag goes through check(), which names the function. */
 #include "integrator.h"
 #include "error.h"
+#include "linsol_reduced.h"
 #include "nvector_kernels.h"
 
 #include <cvode/cvode.h>
@@ -31,6 +34,9 @@ struct cv_user {
     int n_colours;
     int *colour;            /* per column */
     double *ytmp, *ftmp;
+    double *jsaved;         /* J's values at its last evaluation (cv_linsys) */
+    int *diag;              /* per column: its diagonal entry */
+    int have_j;
 };
 
 static int check(int flag, const char *func)
@@ -100,6 +106,46 @@ static int cv_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_
     return 0;
 }
 
+/* CVODE's linear system A = I - gamma J (CVodeSetLinSysFn): J by cv_jac into the saved
+ * values when CVODE asks for a fresh one (jok false), else the saved values; one pass
+ * over the fixed pattern, where CVODE's own would zero, copy and scale the matrix. */
+static int cv_linsys(realtype t, N_Vector y, N_Vector fy, SUNMatrix A, booleantype jok,
+                     booleantype *jcur, realtype gamma, void *ud, N_Vector t1, N_Vector t2,
+                     N_Vector t3)
+{
+    struct cv_user *u = ud;
+    const struct integrator_system *s = u->sys;
+    double *a = SUNSparseMatrix_Data(A);
+    *jcur = SUNFALSE;
+    if (!jok || !u->have_j) {
+        int rc = cv_jac(t, y, fy, A, ud, t1, t2, t3);
+        if (rc != 0)
+            return rc;
+        memcpy(u->jsaved, a, sizeof(double) * (size_t)s->nnz);
+        u->have_j = 1;
+        *jcur = SUNTRUE;
+    }
+    for (int k = 0; k < s->nnz; k++)
+        a[k] = -gamma * u->jsaved[k];
+    for (int j = 0; j < s->n; j++)
+        a[u->diag[j]] += 1.0;
+    return 0;
+}
+
+/* each column's diagonal entry (the pattern holds it: integrator.h) */
+static int find_diagonal(const struct integrator_system *s, int *diag)
+{
+    for (int j = 0; j < s->n; j++) {
+        diag[j] = -1;
+        for (int k = s->col_ptr[j]; k < s->col_ptr[j + 1]; k++)
+            if (s->row_idx[k] == j)
+                diag[j] = k;
+        if (diag[j] < 0)
+            return error_run("CVODE: the Jacobian's pattern lacks the diagonal of column %d", j);
+    }
+    return RQ_OK;
+}
+
 /* Greedy column colouring (integrator.h). */
 int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, int *colour)
 {
@@ -148,7 +194,8 @@ static int factor_fill(long n, SuiteSparse_long *cp, SuiteSparse_long *ri, doubl
                                   "ordering %d)", (int)common.status, ordering);
 }
 
-static int choose_ordering(double t0, N_Vector y, struct cv_user *u, SUNMatrix J, long fill[2])
+static int choose_ordering(double t0, N_Vector y, struct cv_user *u, SUNMatrix J, long fill[2],
+                           int *order)
 {
     const struct integrator_system *s = u->sys;
     long n = s->n, rhs_calls = u->rhs_calls;
@@ -173,8 +220,15 @@ static int choose_ordering(double t0, N_Vector y, struct cv_user *u, SUNMatrix J
             ri[k] = s->row_idx[k];
             a[k] = (s->row_idx[k] == c ? 1.0 : 0.0) - ORDERING_GAMMA_S * j[k];
         }
-    if ((rc = factor_fill(n, cp, ri, a, 0, &fill[0])) == RQ_OK)
+    *order = (int)n;
+    if (s->rate_of) {
+        if ((rc = linsol_reduced_fill((int)n, s->col_ptr, s->row_idx, s->nnz, s->rate_of, a, 0,
+                                      &fill[0], order)) == RQ_OK)
+            rc = linsol_reduced_fill((int)n, s->col_ptr, s->row_idx, s->nnz, s->rate_of, a, 1,
+                                     &fill[1], NULL);
+    } else if ((rc = factor_fill(n, cp, ri, a, 0, &fill[0])) == RQ_OK) {
         rc = factor_fill(n, cp, ri, a, 1, &fill[1]);
+    }
 done:
     u->rhs_calls = rhs_calls;       /* the choice is not the run's work */
     if (f0)
@@ -278,7 +332,7 @@ static int cv_setup(void *mem, const struct integrator_system *sys,
         check(CVodeSVtolerances(mem, opt->rtol, atol), "CVodeSVtolerances") < 0 ||
         check(CVodeSetUserData(mem, u), "CVodeSetUserData") < 0 ||
         check(CVodeSetLinearSolver(mem, ls, J), "CVodeSetLinearSolver") < 0 ||
-        check(CVodeSetJacFn(mem, cv_jac), "CVodeSetJacFn") < 0 ||
+        check(CVodeSetLinSysFn(mem, cv_linsys), "CVodeSetLinSysFn") < 0 ||
         check(CVodeSetMaxNumSteps(mem, opt->max_steps > 0 ? opt->max_steps : 50000000L),
               "CVodeSetMaxNumSteps") < 0 ||
         check(CVodeSetStopTime(mem, opt->t_end), "CVodeSetStopTime") < 0)
@@ -288,6 +342,26 @@ static int cv_setup(void *mem, const struct integrator_system *sys,
     if (opt->max_step_s > 0 && check(CVodeSetMaxStep(mem, opt->max_step_s), "CVodeSetMaxStep") < 0)
         return RQ_ERR_RUN;
     if (sys->n_roots > 0 && check(CVodeRootInit(mem, sys->n_roots, cv_roots), "CVodeRootInit") < 0)
+        return RQ_ERR_RUN;
+    return RQ_OK;
+}
+
+/* The setup and Jacobian frequencies (in steps) that keep the Jacobian younger than
+ * opt->jac_max_age_s at the current step (integrator.h); *last: the frequency set. */
+static int limit_jac_age(void *mem, const struct integrator_options *opt, long *last)
+{
+    double h;
+    if (!(opt->jac_max_age_s > 0))
+        return RQ_OK;
+    if (check(CVodeGetCurrentStep(mem, &h), "CVodeGetCurrentStep") < 0)
+        return RQ_ERR_RUN;
+    double steps = h > 0 ? floor(opt->jac_max_age_s / h) : 1.0;
+    long every = (long)fmax(1.0, fmin(steps, 51.0));
+    if (every == *last)
+        return RQ_OK;
+    *last = every;
+    if (check(CVodeSetLSetupFrequency(mem, every < 20 ? every : 20), "CVodeSetLSetupFrequency") < 0 ||
+        check(CVodeSetJacEvalFrequency(mem, every), "CVodeSetJacEvalFrequency") < 0)
         return RQ_ERR_RUN;
     return RQ_OK;
 }
@@ -315,10 +389,14 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
     u.colour = malloc(sizeof(int) * (size_t)n);
     u.ytmp = malloc(sizeof(double) * (size_t)n);
     u.ftmp = malloc(sizeof(double) * (size_t)n);
-    if (!u.colour || !u.ytmp || !u.ftmp) {
+    u.jsaved = malloc(sizeof(double) * (size_t)(sys->nnz ? sys->nnz : 1));
+    u.diag = malloc(sizeof(int) * (size_t)n);
+    if (!u.colour || !u.ytmp || !u.ftmp || !u.jsaved || !u.diag) {
         error_run("out of memory");
         goto fail;
     }
+    if (find_diagonal(sys, u.diag) < 0)
+        goto fail;
     if (!sys->jac && (u.n_colours = integrator_cvode_colour(n, sys->col_ptr, sys->row_idx, u.colour)) < 0)
         goto fail;
     if (check(SUNContext_Create(NULL, &ctx), "SUNContext_Create") < 0)
@@ -337,17 +415,23 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
     nvector_kernels_attach(atol);
     memcpy(N_VGetArrayPointer(y), y0, sizeof(double) * (size_t)n);
     memcpy(N_VGetArrayPointer(atol), sys->atol, sizeof(double) * (size_t)n);
-    ls = SUNLinSol_KLU(y, J, ctx);
     mem = CVodeCreate(CV_BDF, ctx);
-    if (!ls || !mem) {
-        error_run("CVODE: SUNLinSol_KLU/CVodeCreate failed");
+    if (!mem || choose_ordering(opt->t0, y, &u, J, st->klu_fill, &st->klu_order) < 0) {
+        if (!mem)
+            error_run("CVODE: CVodeCreate failed");
         goto fail;
     }
-    if (choose_ordering(opt->t0, y, &u, J, st->klu_fill) < 0)
-        goto fail;
-    time_klu(ls);
     st->klu_ordering = st->klu_fill[0] <= st->klu_fill[1] ? 0 : 1;
-    if (check(SUNLinSol_KLUSetOrdering(ls, st->klu_ordering), "SUNLinSol_KLUSetOrdering") < 0)
+    ls = sys->rate_of ? linsol_reduced_create(n, sys->col_ptr, sys->row_idx, sys->nnz, sys->rate_of,
+                                              st->klu_ordering, ctx)
+                      : SUNLinSol_KLU(y, J, ctx);
+    if (!ls) {
+        error_run("CVODE: the KLU linear solver could not be created");
+        goto fail;
+    }
+    time_klu(ls);
+    if (!sys->rate_of &&
+        check(SUNLinSol_KLUSetOrdering(ls, st->klu_ordering), "SUNLinSol_KLUSetOrdering") < 0)
         goto fail;
     if (cv_setup(mem, sys, opt, y, atol, &u, J, ls) < 0)
         goto fail;
@@ -358,7 +442,7 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
         goto fail;
     k = 1;
     rc = RQ_ERR_RUN;
-    long n_remap = 0;
+    long n_remap = 0, jac_every = 0;
     double t_remap = next_remap(opt, n_remap);
     if (t_remap < opt->t_end && check(CVodeSetStopTime(mem, t_remap), "CVodeSetStopTime") < 0)
         goto fail;
@@ -368,6 +452,8 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
             goto fail;
         if (flag == CV_ROOT_RETURN)
             st->root_events++;
+        if (limit_jac_age(mem, opt, &jac_every) < 0)
+            goto fail;
         if ((rc = emit_samples(mem, opt, t, &k, ys, n_samples)) != 0)
             goto fail;
         rc = RQ_ERR_RUN;
@@ -410,5 +496,7 @@ fail:
     free(u.colour);
     free(u.ytmp);
     free(u.ftmp);
+    free(u.jsaved);
+    free(u.diag);
     return rc;
 }

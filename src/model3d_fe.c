@@ -327,21 +327,29 @@ done:
     return rc;
 }
 
-/* The vehicle's scales (model3d_scales); the track: atol on displacements, atol / 1 m on
- * slopes, atol / 0.1 m on the rails' roll (their head lever) and atol / 2.5 m on the
- * slabs' rotations (their width); velocities 1000 times (model3d_scales' rate). */
-void model3d_fe_scales(const struct model3d *m, double atol, double *atol_vec, double *typical)
+/* The vehicle's scales (model3d_scales); the track: rail_factor times atol on the
+ * displacements and slopes (atol / 1 m: a slope's Hermite weight is up to 4 Le / 27 =
+ * 0.05 m, but a tenfold looser slope put a spurious 0.72 for 0.55 into max Q/P, State A
+ * at 300 km/h, 1 s), atol / 0.1 m on the rails' roll (their head lever) and
+ * rail_factor atol / 2.5 m on the slabs' rotations (their width); velocities 1000 times
+ * (model3d_scales' rate). The roll takes no rail_factor: the wheel sees the rails' roll
+ * through linear torsion elements, whose rate jumps at every node the wheel crosses, and
+ * with the factor max Q/P of State A at 300 km/h (0.3 s, +-4 mm, seed 1) was 3.3 % off
+ * the converged value (0.2334 against 0.2260 at rtol 1e-8, atol 1e-10), without it
+ * 0.1 % (0.2257), at 28 % more steps (tightening the slopes instead: 78 %). */
+void model3d_fe_scales(const struct model3d *m, double atol, double rail_factor, double *atol_vec,
+                       double *typical)
 {
     const struct track_fe *t = &m->fe;
     int n = t->n_dof;
     model3d_scales(atol, atol_vec, typical);
     for (int i = 0; i < n; i++) {
-        double a = atol;
+        double a = rail_factor * atol;
         if (i < t->n_rail_dof) {
-            int c = i % TRACK_FE_NODE_DOF;
-            a = c == TRACK_FE_PHI ? atol / 0.1 : atol;
+            if (i % TRACK_FE_NODE_DOF == TRACK_FE_PHI)
+                a = atol / 0.1;
         } else if ((i - t->n_rail_dof) % TRACK_FE_SLAB_DOF >= 2) {
-            a = atol / 2.5;
+            a = rail_factor * atol / 2.5;
         }
         atol_vec[MODEL3D_NY + i] = a;
         atol_vec[MODEL3D_NY + n + i] = 1000.0 * a;

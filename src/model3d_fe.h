@@ -49,7 +49,10 @@ void model3d_fe_events(const struct model3d *m, double t, const double *y, doubl
 void model3d_fe_shift(struct model3d *m, double *y);
 /* The coupled pattern (CSC, diagonal included): *col_ptr, *row_idx allocated here. */
 int model3d_fe_pattern(const struct model3d *m, int **col_ptr, int **row_idx, int *nnz);
-void model3d_fe_scales(const struct model3d *m, double atol, double *atol_vec, double *typical);
+/* Tolerances and finite-difference scales per state (model3d_fe.c says why): the
+ * vehicle's model3d_scales, the track's rail_factor times atol but on the roll. */
+void model3d_fe_scales(const struct model3d *m, double atol, double rail_factor, double *atol_vec,
+                       double *typical);
 /* The static track under the settled vehicle: y (model3d_fe_states) from the vehicle's
  * equilibrium y_vehicle (MODEL3D_NY, its rail sections at the condensed solution). */
 int model3d_fe_static_track(const struct model3d *m, const double *y_vehicle, double *y);

@@ -265,6 +265,15 @@ static int sample3d(double t, const double *y, void *user)
  * / Pbar at rest under El Centro 0.05 g 8.7 % off the converged value (0.0606 against
  * 0.0558 at atol 1e-9), 1e-8 m 0.6 % (0.0561). */
 #define ATOL_DEFAULT_M 1e-8
+/* On the FE track at speed the Jacobian's coupling of each wheel to the rail nodes moves
+ * with the wheel (the shape functions' weights: a quarter element changes the nearer
+ * node's Hermite weight from 1 to 0.84), and the wheel-rail contact is stiffer than the
+ * rail between two nodes, so a Jacobian older than about half an element's travel made
+ * the Newton iteration fail every few steps (300 km/h, 0.3 s: 73 failures in 2,291
+ * steps at half an element, 1 in 1,908 at a quarter; at CVODE's step counts alone, 226 in
+ * 4,769 steps over 0.5 s): the Jacobian is refreshed every
+ * JAC_AGE_ELEMENTS elements of travel (integrator.h's jac_max_age_s). */
+#define JAC_AGE_ELEMENTS 0.25
 #define RAIL_ATOL_FACTOR 10.0
 #define SPIN_ATOL_FACTOR 10.0
 
@@ -396,18 +405,26 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
 {
     const struct model3d *m = &r->model;
     int fe = m->track == MODEL3D_TRACK_FE, n = fe ? model3d_fe_states(m) : MODEL3D_NY, nnz, rc;
-    int *col_ptr = NULL, *row_idx = NULL;
+    int *col_ptr = NULL, *row_idx = NULL, *rate_of = fe ? malloc(sizeof(int) * (size_t)n) : NULL;
     double *atol = malloc(sizeof(double) * (size_t)n), *typical = malloc(sizeof(double) * (size_t)n);
-    if (!atol || !typical) {
+    if (!atol || !typical || (fe && !rate_of)) {
         rc = error_run("out of memory");
         goto done;
     }
     if (fe) {
         if ((rc = model3d_fe_pattern(m, &col_ptr, &row_idx, &nnz)) < 0)
             goto done;
-        model3d_fe_scales(m, k->atol, atol, typical);
+        model3d_fe_scales(m, k->atol, RAIL_ATOL_FACTOR, atol, typical);
         if ((rc = model3d_fe_jac_init(&r->jac, m, col_ptr, row_idx, nnz, typical)) < 0)
             goto done;
+        /* dq/dt = v, vehicle and track: the linear systems reduced by these rows
+         * (linsol_reduced.h; the held rail sections' rows are identity rows there) */
+        for (int i = 0; i < n; i++)
+            rate_of[i] = -1;
+        for (int i = 0; i < MODEL3D_NQ; i++)
+            rate_of[i] = MODEL3D_NQ + i;
+        for (int i = 0; i < m->fe.n_dof; i++)
+            rate_of[MODEL3D_NY + i] = MODEL3D_NY + m->fe.n_dof + i;
     } else {
         col_ptr = malloc(sizeof(int) * (MODEL3D_NY + 1));
         row_idx = malloc(sizeof(int) * MODEL3D_NY * MODEL3D_NY);
@@ -418,14 +435,12 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         model3d_pattern(col_ptr, row_idx, &nnz);
         model3d_scales(k->atol, atol, typical);
     }
-    /* the rails (sections or FE track) RAIL_ATOL_FACTOR times, the spin rates
-     * SPIN_ATOL_FACTOR times the vehicle's tolerance */
+    /* the rail sections RAIL_ATOL_FACTOR times (the FE track's own: model3d_fe_scales),
+     * the spin rates SPIN_ATOL_FACTOR times the vehicle's tolerance */
     for (int i = MODEL3D_VEHICLE_DOF; i < MODEL3D_NQ; i++) {
         atol[i] *= RAIL_ATOL_FACTOR;
         atol[MODEL3D_NQ + i] *= RAIL_ATOL_FACTOR;
     }
-    for (int i = MODEL3D_NY; i < n; i++)
-        atol[i] *= RAIL_ATOL_FACTOR;
     for (int w = 0; w < MODEL3D_WHEELSETS; w++)
         atol[MODEL3D_NQ + MODEL3D_DOF_PER_BODY * (MODEL3D_WHEELSET_0 + w) + MODEL3D_PITCH] *=
             SPIN_ATOL_FACTOR;
@@ -433,6 +448,7 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         .n = n, .n_q = MODEL3D_NQ, .rhs = rhs3d, .col_ptr = col_ptr, .row_idx = row_idx,
         .n_roots = k->events ? MODEL3D_EVENTS : 0, .roots = roots3d,
         .nnz = nnz, .atol = atol, .typical = typical, .user = r, .jac = fe ? jac3d : NULL,
+        .rate_of = rate_of,
     };
     /* the FE window shifts by a slab each slab length run (none at rest) */
     struct integrator_options o = {
@@ -440,6 +456,7 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         .max_step_s = solver_keys_max_step(m->ground), .sample = sample3d, .sample_user = r,
         .reinit_at_roots = k->events, .remap = fe && m->speed_m_s > 0 ? remap3d : NULL,
         .remap_dt_s = fe && m->speed_m_s > 0 ? m->fe.slab_length_m / m->speed_m_s : 0,
+        .jac_max_age_s = fe && m->speed_m_s > 0 ? JAC_AGE_ELEMENTS * m->fe.le_m / m->speed_m_s : 0,
     };
     if (!strcmp(k->integrator, "zhai"))
         rc = integrator_zhai_run(&sys, &o, y, st);
@@ -447,6 +464,7 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         rc = integrator_cvode_run(&sys, &o, y, st);
 done:
     model3d_fe_jac_release(&r->jac);
+    free(rate_of);
     free(col_ptr);
     free(row_idx);
     free(atol);

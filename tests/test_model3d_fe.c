@@ -202,11 +202,13 @@ static void test_runs(void)
     ok(a == 0 && b == 0 && fabs(fe.max_qp / lumped.max_qp - 1) < 0.05,
        "at rest, 2 Hz sine at 0.1 g for 0.5 s: max Q/P on the FE track %.4f, lumped %.4f (%+.2f %%)",
        fe.max_qp, lumped.max_qp, 100 * (fe.max_qp / lumped.max_qp - 1));
+    /* KLU factors the iteration matrix reduced by its kinematic rows (linsol_reduced.h):
+     * half the states, each row at least its diagonal */
     double fill = fmin(fe.klu_fill_amd, fe.klu_fill_colamd);
-    ok(a == 0 && fe.states > 5000 && fe.jac_nnz > fe.states && fill >= fe.jac_nnz,
-       "the peaks row reports the system: %.0f states, %.0f nonzeros, KLU's factors %.0f (AMD) "
-       "and %.0f (COLAMD) entries: fill %.2f", fe.states, fe.jac_nnz, fe.klu_fill_amd,
-       fe.klu_fill_colamd, fill / fe.jac_nnz);
+    ok(a == 0 && fe.states > 5000 && fe.jac_nnz > fe.states && fill >= fe.states / 2,
+       "the peaks row reports the system: %.0f states, %.0f nonzeros, KLU's factors of the "
+       "reduced matrix %.0f (AMD) and %.0f (COLAMD) entries", fe.states, fe.jac_nnz,
+       fe.klu_fill_amd, fe.klu_fill_colamd);
 }
 
 /* The window (track_fe_slabs, 16 slabs = 80 m) doubled: the track behind the train and
@@ -229,9 +231,10 @@ static void test_window(void)
     struct peaks p16, p32;
     char params[4200];
     snprintf(params, sizeof params, "params=%s", path);
-    /* at atol 1e-9: this 0.08 s start's max Q/P moves by up to 13 % between the default
-     * tolerances (0.116 at 1e-8 m, 0.131 at 3e-8 m on 16 slabs), which would hide the
-     * window's effect */
+    /* at atol 1e-9: the default tolerances converge on 16 slabs (test_tolerances), but
+     * CVODE's error norm is a root mean square over all states, so the 32-slab window's
+     * quiet half dilutes it by sqrt(2): at the defaults its max Q/P was 2.1 % above its
+     * converged value at 0.3 s (0.2304 against 0.2259), on 16 slabs 0.1 % */
     int a = solve(&p16, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
                   "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4", "seed=1", "atol=1e-9", NULL);
     int b = written ? solve(&p32, "state=A", "track=fe", params, "record=records/elcentro-1940-ns.rec",
@@ -242,11 +245,30 @@ static void test_window(void)
        p16.max_qp, p32.max_qp, 100 * (p32.max_qp / p16.max_qp - 1), p16.states, p32.states);
 }
 
+/* The default tolerances converge on the FE track: tightening rtol and atol tenfold
+ * moves max Q/P and its 0.05 s value of State A at 300 km/h (0.3 s, +-4 mm, seed 1) by
+ * less than 2 % (with the rails' roll at the rails' looser factor, 3.3 %). */
+static void test_tolerances(void)
+{
+    struct peaks def, tight;
+    int a = solve(&def, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
+                  "speed_kmh=300", "duration_s=0.3", "irregularity_peak_mm=4", "seed=1", NULL);
+    int b = solve(&tight, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
+                  "speed_kmh=300", "duration_s=0.3", "irregularity_peak_mm=4", "seed=1", "rtol=1e-7",
+                  "atol=1e-9", NULL);
+    double d_qp = fabs(def.max_qp / tight.max_qp - 1), d_005 = fabs(def.max_qp_005 / tight.max_qp_005 - 1);
+    ok(a == 0 && b == 0 && d_qp < 0.02 && d_005 < 0.02,
+       "State A, 300 km/h, 0.3 s: default tolerances against tenfold tighter: max Q/P %.4f / %.4f "
+       "(%.2f %%), its 0.05 s value %.4f / %.4f (%.2f %%); %.0f / %.0f steps", def.max_qp,
+       tight.max_qp, 100 * d_qp, def.max_qp_005, tight.max_qp_005, 100 * d_005, def.steps, tight.steps);
+}
+
 int main(void)
 {
     test_static();
     test_moving_load();
     test_runs();
     test_window();
+    test_tolerances();
     return tap_done();
 }
