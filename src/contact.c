@@ -16,17 +16,22 @@
  *   coned tread  G = 4.57e-8 R^-0.149  m/N^{2/3},
  *   worn tread   G = 3.86e-8 R^-0.115  m/N^{2/3}. */
 const char *const contact_tread_names[2] = {"coned", "worn"};
+const char *const contact_relative_roll_names[2] = {"first_order", "exact"};
 
-int contact_profile_keys(const struct kvfile *kv, const char *wheel_override,
-                         const char *rail_override, const char *tread_override,
-                         const char **wheel, const char **rail, enum contact_tread *tread)
+int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choice *override,
+                         struct contact_pair_choice *out)
 {
-    int rc, choice;
-    if ((rc = kvfile_get_overridable(kv, "wheel_profile", wheel_override, wheel)) < 0 ||
-        (rc = kvfile_get_overridable(kv, "rail_profile", rail_override, rail)) < 0 ||
-        (rc = kvfile_get_choice(kv, "tread", tread_override, contact_tread_names, 2, &choice)) < 0)
+    int rc, tread, roll;
+    if ((rc = kvfile_get_overridable(kv, "wheel_profile", override->wheel, &out->wheel)) < 0 ||
+        (rc = kvfile_get_overridable(kv, "rail_profile", override->rail, &out->rail)) < 0 ||
+        (rc = kvfile_get_choice(kv, "tread", override->tread, contact_tread_names, 2, &tread)) < 0 ||
+        (rc = kvfile_get_choice(kv, "relative_roll", override->relative_roll,
+                                contact_relative_roll_names, 2, &roll)) < 0)
         return rc;
-    *tread = (enum contact_tread)choice;
+    out->tread = contact_tread_names[tread];
+    out->relative_roll = contact_relative_roll_names[roll];
+    out->tread_kind = (enum contact_tread)tread;
+    out->exact_roll = roll == 1;
     return RQ_OK;
 }
 

@@ -235,12 +235,23 @@ enum contact_tread { CONTACT_TREAD_CONED, CONTACT_TREAD_WORN };
 /* "coned", "worn": the words of the 'tread' key, in enum order. */
 extern const char *const contact_tread_names[2];
 double contact_hertz_G(double wheel_radius_m, enum contact_tread tread);
-/* The profile pair's keys of a model's params file (kv): wheel_profile, rail_profile and
- * tread, each overridden by a job's value when not NULL; errors name FILE:LINE. */
+/* "first_order", "exact": the words of the 'relative_roll' key. first_order turns the
+ * closest points of zero roll by dphi (the moment arms of the one-row table); exact
+ * searches the rolled gap profiles for their closest point (contact_roll.h). */
+extern const char *const contact_relative_roll_names[2];
+/* The profile pair's keys: the profile files, Zhai's tread kind and how the relative
+ * roll enters the geometry. */
+struct contact_pair_choice {
+    const char *wheel, *rail, *tread, *relative_roll;   /* words; NULL: the file's */
+    enum contact_tread tread_kind;                       /* out: the tread's kind */
+    int exact_roll;                                      /* out: relative_roll = exact */
+};
+/* The profile pair's keys of a model's params file (kv): wheel_profile, rail_profile,
+ * tread and relative_roll, each overridden by a job's word in *override when not NULL;
+ * errors name FILE:LINE. */
 struct kvfile;
-int contact_profile_keys(const struct kvfile *kv, const char *wheel_override,
-                         const char *rail_override, const char *tread_override,
-                         const char **wheel, const char **rail, enum contact_tread *tread);
+int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choice *override,
+                         struct contact_pair_choice *out);
 /* N = (delta / G)^{3/2} for delta > 0, else 0; dN/ddelta in *stiffness (may be NULL). */
 double contact_hertz_force(double delta_m, double G, double *stiffness);
 

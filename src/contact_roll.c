@@ -159,15 +159,19 @@ static int exact_at(const struct roll_at *a, size_t j, struct exact_sample *e)
     return 1;
 }
 
-/* A cheap estimate of G at every sample, linear along ds, for finding the valleys (the
- * points themselves are exact); NAN where the wheel is not over x_j. */
-static void estimate_all(const struct roll_at *a, double *G)
+/* G at every sample, Hermite along ds as exact_at, so that the valleys are ranked by
+ * their true depth (a linear estimate along ds errs by up to 0.5 um, and on the flange
+ * root of S1002 / 60E1 two valleys 4 mm apart lie within 1 um of each other: ranked by
+ * the estimate, the lookup took the wrong one for the closest point and the gap jumped
+ * by 2.5 um within 1 um of lateral shift); NAN where the wheel is not over x_j. */
+static void samples_all(const struct roll_at *a, double *G)
 {
     const struct contact_roll *r = a->r;
     const struct contact_roll_sample *n0 = &r->node[a->i * r->nx], *n1 = n0 + r->nx;
-    double f = a->fu, p = a->dphi;
+    double p = a->dphi;
     for (size_t j = 0; j < r->nx; j++)
-        G[j] = (1 - f) * (n0[j].g + p * n0[j].a) + f * (n1[j].g + p * n1[j].a);
+        G[j] = along_ds(a, a->b, n0[j].g + p * n0[j].a, n0[j].gs + p * n0[j].as, n1[j].g + p * n1[j].a,
+                        n1[j].gs + p * n1[j].as);
 }
 
 /* A stationary point of the cubic in x on [x_j, x_j+1] from its end samples e0, e1: a
@@ -359,40 +363,111 @@ static void choose(const struct contact_point *lo, const struct contact_point *h
     m->dangle_dds += (hi->angle_rad - lo->angle_rad) * gw[0];
 }
 
-/* The samples' global minimum jm and the lowest other local minimum more than two
- * samples from it (*j2 = nx if none), with the largest sample between them (*jr). */
-static int find_minima(const double *G, size_t nx, size_t *jm, size_t *j2, size_t *jr)
+/* The lowest minimum of the cubics within CONTACT_ROLL_NEAR samples of the minimum *sp
+ * found by the downhill search, in its place: the profiles' cubics leave shallow
+ * minima a fraction of a sample apart (on the flange flank against the gauge corner
+ * two 0.17 mm apart, 2.4 um below the samples), and a search that stops in the upper
+ * one makes the closest gap jump by the difference as the lower one takes over. */
+#define CONTACT_ROLL_NEAR 3
+static void deepest_near(const struct roll_at *a, struct stat_point *sp)
 {
-    size_t m = nx, l1 = nx, l2 = nx;
-    for (size_t j = 0; j < nx; j++) {
-        if (isnan(G[j]))
-            continue;
-        if (m == nx || G[j] < G[m])
-            m = j;
-        int left = j > 0 && !isnan(G[j - 1]), right = j + 1 < nx && !isnan(G[j + 1]);
-        if (left && right && G[j] < G[j - 1] && G[j] <= G[j + 1]) {
-            if (l1 == nx || G[j] < G[l1]) {
-                l2 = l1;
-                l1 = j;
-            } else if (l2 == nx || G[j] < G[l2]) {
-                l2 = j;
+    const struct contact_roll *r = a->r;
+    if (!sp->interior)
+        return;
+    size_t from = sp->j > CONTACT_ROLL_NEAR ? sp->j - CONTACT_ROLL_NEAR : 0;
+    size_t to = sp->j + CONTACT_ROLL_NEAR + 1 < r->nx ? sp->j + CONTACT_ROLL_NEAR : r->nx - 1;
+    struct exact_sample e0, e1;
+    int have = exact_at(a, from, &e0);
+    for (size_t k = from; k < to; k++) {
+        int next = exact_at(a, k + 1, &e1);
+        double t;
+        /* only a bracketed minimum (slope - to +): a cubic with steep end slopes of one
+         * sign can dip far below both samples, which no profile does */
+        if (have && next && k != sp->j && e0.Gx < 0 && e1.Gx > 0 &&
+            stationary(&e0, &e1, r->step_m, 1, &t)) {
+            struct stat_point c = {0};
+            cubic_at(&e0, &e1, r->step_m, t, &c);
+            if (c.G < sp->G) {
+                c.j = k;
+                c.t = t;
+                c.x = r->x0_m + ((double)k + t) * r->step_m;
+                c.interior = 1;
+                *sp = c;
             }
+        }
+        e0 = e1;
+        have = next;
+    }
+}
+
+/* The valleys of the samples: every interior local minimum and the global minimum
+ * (which may lie at an edge), at most CONTACT_ROLL_MAX_VALLEYS of the lowest, in *j; returns
+ * how many. */
+#define CONTACT_ROLL_MAX_VALLEYS 8
+static size_t sample_valleys(const double *G, size_t nx, size_t *j)
+{
+    size_t n = 0, m = nx;
+    for (size_t k = 0; k < nx; k++) {
+        if (isnan(G[k]))
+            continue;
+        if (m == nx || G[k] < G[m])
+            m = k;
+        int left = k > 0 && !isnan(G[k - 1]), right = k + 1 < nx && !isnan(G[k + 1]);
+        if (!(left && right && G[k] < G[k - 1] && G[k] <= G[k + 1]))
+            continue;
+        if (n == CONTACT_ROLL_MAX_VALLEYS && G[j[n - 1]] <= G[k])
+            continue;                  /* full, and no lower than the highest kept */
+        size_t at = n < CONTACT_ROLL_MAX_VALLEYS ? n++ : n - 1;
+        j[at] = k;
+        for (size_t i = at; i > 0 && G[j[i]] < G[j[i - 1]]; i--) {
+            size_t t = j[i];
+            j[i] = j[i - 1];
+            j[i - 1] = t;
         }
     }
     if (m == nx)
         return 0;
-    size_t far1 = l1 < nx && (l1 + 2 < m || l1 > m + 2), far2 = l2 < nx && (l2 + 2 < m || l2 > m + 2);
-    *jm = m;
-    *j2 = far1 ? l1 : far2 ? l2 : nx;
-    *jr = nx;
-    if (*j2 < nx) {
-        size_t a = *j2 < m ? *j2 : m, b = *j2 < m ? m : *j2;
-        *jr = a + 1;
-        for (size_t j = a + 1; j < b; j++)
-            if (!isnan(G[j]) && G[j] > G[*jr])
-                *jr = j;
+    for (size_t i = 0; i < n; i++)
+        if (j[i] == m)
+            return n;
+    if (n == CONTACT_ROLL_MAX_VALLEYS)
+        n--;
+    j[n++] = m;
+    return n;
+}
+
+/* The main point: the lowest exact minimum of the valleys; the second: the lowest other
+ * (more than two samples away), with the highest sample between them as the start of the
+ * ridge's search (*jr). A sample's rank is not its valley's: the cubic between samples
+ * dips up to step^2 |G''| / 8 (2 um on the flange root) below them. */
+static int exact_valleys(const struct roll_at *a, const double *G, struct stat_point *p1,
+                         struct stat_point *p2, size_t *jr)
+{
+    const struct contact_roll *r = a->r;
+    size_t j[CONTACT_ROLL_MAX_VALLEYS], n = sample_valleys(G, r->nx, j), best = n, next = n;
+    struct stat_point v[CONTACT_ROLL_MAX_VALLEYS];
+    for (size_t i = 0; i < n; i++) {
+        local_extremum(a, j[i], 1, &v[i]);
+        deepest_near(a, &v[i]);
+        if (!isnan(v[i].G) && (best == n || v[i].G < v[best].G))
+            best = i;
     }
-    return 1;
+    if (best == n)
+        return 0;
+    for (size_t i = 0; i < n; i++)
+        if (i != best && !isnan(v[i].G) && fabs(v[i].x - v[best].x) > 2 * r->step_m &&
+            (next == n || v[i].G < v[next].G))
+            next = i;
+    *p1 = v[best];
+    *jr = r->nx;
+    if (next == n)
+        return 1;
+    *p2 = v[next];
+    size_t lo = p1->j < p2->j ? p1->j : p2->j, hi = p1->j < p2->j ? p2->j : p1->j;
+    for (size_t k = lo + 1; k < hi; k++)
+        if (!isnan(G[k]) && (*jr == r->nx || G[k] > G[*jr]))
+            *jr = k;
+    return *jr < r->nx ? 2 : 1;
 }
 
 int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
@@ -406,28 +481,26 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
     a.on_ds = cds ? 0.0 : 1.0;
     a.fu = fu;
     profile_hermite_basis(fu, a.b, a.db);
-    estimate_all(&a, G);
-    size_t jm, j2, jr;
+    samples_all(&a, G);
     struct contact_point m, sec;
     struct stat_point p1, p2, ridge;
+    size_t jr = 0;
     memset(g, 0, sizeof *g);
     contact_point_none(&sec);
     contact_point_none(&m);
-    if (find_minima(G, r->nx, &jm, &j2, &jr)) {
+    int found = exact_valleys(&a, G, &p1, &p2, &jr);
+    if (found) {
         double sl1[3], sl2[3];
-        local_extremum(&a, jm, 1, &p1);
         point_of(&a, &p1, &m, sl1);
-        if (j2 < r->nx) {
-            local_extremum(&a, j2, 1, &p2);
+        if (found == 2) {
             local_extremum(&a, jr, -1, &ridge);
-            /* two valleys with a ridge between them (each search may end in the other's) */
-            if (fabs(p2.x - p1.x) > 2 * r->step_m && ridge.G > fmax(p1.G, p2.G)) {
+            /* two valleys with a ridge between them */
+            if (ridge.G > fmax(p1.G, p2.G)) {
                 struct contact_point c2, lo, hi;
                 point_of(&a, &p2, &c2, sl2);
-                int first = p1.G <= p2.G;
-                lo = first ? m : c2;
-                hi = first ? c2 : m;
-                choose(&lo, &hi, first ? sl1 : sl2, first ? sl2 : sl1, &ridge, flange_zone_rad, &m, &sec);
+                lo = m;
+                hi = c2;
+                choose(&lo, &hi, sl1, sl2, &ridge, flange_zone_rad, &m, &sec);
             }
         }
     }

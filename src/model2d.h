@@ -67,9 +67,9 @@ struct model2d_pose {
 /* Choices a job may override; NULL / -1 keep the params file's value. */
 struct model2d_options {
     const char *slab;           /* "bolted" | "mortar" */
-    const char *tread;          /* "coned" | "worn": Zhai's G */
-    const char *wheel_profile;  /* "cone" or a profile file */
-    const char *rail_profile;   /* a profile file */
+    /* wheel_profile ("cone" or a profile file), rail_profile (a profile file), tread
+     * ("coned" | "worn": Zhai's G), relative_roll ("first_order" | "exact") */
+    struct contact_pair_choice pair;
     const char *bump_stop;      /* "rubber" | "steel" (the file's stop) | "none" (no stop) */
     int friction;               /* 0: no tangential force (frictionless), 1: on */
     int dampers;                /* 0: every viscous damper off (energy tests), 1: on */

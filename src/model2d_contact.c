@@ -8,6 +8,7 @@
  * bristle's elastic energy n_w k_t z^2 / 2. */
 #include "model2d_contact.h"
 #include "model2d_body.h"
+#include "contact_roll.h"
 #include "error.h"
 
 #include <math.h>
@@ -112,13 +113,13 @@ static double zone_delta(const struct model2d *m, const struct contact_point *c,
 #define TABLE_POINTS 601
 
 static int load_profiles(struct model2d *m, const struct model2d_params *p, const struct kvfile *kv,
-                         const struct model2d_options *opt, enum contact_tread *kind)
+                         const struct model2d_options *opt, struct contact_pair_choice *pair)
 {
-    const char *wheel, *rail;
-    int rc = contact_profile_keys(kv, opt ? opt->wheel_profile : NULL, opt ? opt->rail_profile : NULL,
-                                  opt ? opt->tread : NULL, &wheel, &rail, kind);
+    static const struct contact_pair_choice none = {0};
+    int rc = contact_profile_keys(kv, opt ? &opt->pair : &none, pair);
     if (rc < 0)
         return rc;
+    const char *wheel = pair->wheel, *rail = pair->rail;
     if (!strcmp(wheel, "cone")) {
         struct cone_flange cf = {
             .tread_slope_inv = p->cone_inv,
@@ -139,8 +140,8 @@ static int load_profiles(struct model2d *m, const struct model2d_params *p, cons
 int model2d_contact_init(struct model2d *m, const struct model2d_params *p, const struct kvfile *kv,
                          const struct model2d_options *opt)
 {
-    enum contact_tread kind = CONTACT_TREAD_CONED;
-    int rc = load_profiles(m, p, kv, opt, &kind);
+    struct contact_pair_choice pair;
+    int rc = load_profiles(m, p, kv, opt, &pair);
     if (rc < 0)
         return rc;
     struct contact_track *trk = &m->track_geometry;
@@ -154,6 +155,8 @@ int model2d_contact_init(struct model2d *m, const struct model2d_params *p, cons
         return rc;
     rc = contact_table_build_track(&m->table, &m->wheel_profile, &m->rail_profile, trk, p->r0,
                                    -TABLE_HALF_RANGE_M, TABLE_HALF_RANGE_M, TABLE_POINTS, 0.0, 1);
+    if (rc == RQ_OK && pair.exact_roll)
+        rc = contact_table_add_roll(&m->table, &m->wheel_profile, &m->rail_profile);
     if (rc < 0)
         return rc;
     /* tape circles at back-to-back / 2 + tape-to-back; rail origins 'offset' inward */
@@ -162,7 +165,7 @@ int model2d_contact_init(struct model2d *m, const struct model2d_params *p, cons
     struct contact_geometry g;
     contact_table_lookup(&m->table, 0.0, 0.0, &g);
     m->gap_ref_m = g.tread.gap0_m;
-    m->hertz_G = contact_hertz_G(p->r0, kind);
+    m->hertz_G = contact_hertz_G(p->r0, pair.tread_kind);
     /* penalty stiffness: Mindlin's ratio of the Hertz stiffness at the nominal load */
     double n_bar = m->vehicle_weight_n / (2.0 * p->n_w) / cos(g.tread.angle_rad);
     double delta_bar = m->hertz_G * pow(n_bar, 2.0 / 3.0), k_n;

@@ -8,6 +8,7 @@
  * preload f0 balances the weight it carries there; q = 0 has all eight wheels just
  * touching (penetration 0) on the smooth, undeflected track. */
 #include "model3d.h"
+#include "contact_roll.h"
 #include "error.h"
 #include "model3d_fe.h"
 #include "job.h"
@@ -214,14 +215,13 @@ static void build_track(struct model3d *m, const struct track_fe_params *p, doub
 static int build_contact(struct model3d *m, const struct params *p, const struct kvfile *kv,
                          const struct model3d_options *opt)
 {
-    const char *wheel, *rail;
-    enum contact_tread kind;
-    int rc = contact_profile_keys(kv, opt ? opt->wheel_profile : NULL, opt ? opt->rail_profile : NULL,
-                                  opt ? opt->tread : NULL, &wheel, &rail, &kind);
+    static const struct contact_pair_choice none = {0};
+    struct contact_pair_choice pair;
+    int rc = contact_profile_keys(kv, opt ? &opt->pair : &none, &pair);
     if (rc < 0)
         return rc;
-    if ((rc = profile_load(&m->wheel_profile, wheel)) < 0 ||
-        (rc = profile_load(&m->rail_profile, rail)) < 0)
+    if ((rc = profile_load(&m->wheel_profile, pair.wheel)) < 0 ||
+        (rc = profile_load(&m->rail_profile, pair.rail)) < 0)
         return rc;
     struct contact_track trk = {
         .gauge_m = p->gauge, .gauge_depth_m = p->gauge_depth, .back_to_back_m = p->back_to_back,
@@ -230,6 +230,8 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
     };
     rc = contact_table_build_track(&m->table, &m->wheel_profile, &m->rail_profile, &trk, p->r0,
                                    -TABLE_HALF_RANGE_M, TABLE_HALF_RANGE_M, TABLE_POINTS, 0.0, 1);
+    if (rc == RQ_OK && pair.exact_roll)
+        rc = contact_table_add_roll(&m->table, &m->wheel_profile, &m->rail_profile);
     if (rc < 0)
         return rc;
     if ((rc = derailment_limit_init(&m->derail, &m->wheel_profile, &trk)) < 0)
@@ -239,7 +241,7 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
     contact_table_lookup(&m->table, 0.0, 0.0, &g);
     m->gap_ref_m = g.tread.gap0_m;
     m->radius_ref_m = g.tread.radius_m > 0 ? g.tread.radius_m : p->r0;
-    m->hertz_G = contact_hertz_G(p->r0, kind);
+    m->hertz_G = contact_hertz_G(p->r0, pair.tread_kind);
     m->contact_damping_s_per_m = m->dampers ? p->hc_alpha : 0.0;
     m->mu = p->mu;
     m->n_ref_n = p->n_ref;

@@ -124,7 +124,7 @@ enum model3d_track { MODEL3D_TRACK_RIGID, MODEL3D_TRACK_LUMPED, MODEL3D_TRACK_FE
 
 struct model3d_options {
     const char *track;                                  /* NULL: the params file's */
-    const char *wheel_profile, *rail_profile, *tread;   /* NULL: the params file's */
+    struct contact_pair_choice pair;  /* profile pair, tread, relative_roll (contact.h) */
     const char *bump_stop;      /* "rubber" | "steel" (the file's stop) | "none"; NULL: file */
     int dampers;        /* 0: every viscous damper off, 1: on */
     int creep;          /* 0: no tangential forces, 1: Kalker creep */

@@ -10,6 +10,7 @@
  *   history_dt_s  interval of the --history rows (default 5e-3 s)
  *   slab          bolted | mortar        tread   coned | worn
  *   wheel_profile cone | FILE            rail_profile FILE   (defaults: the params file)
+ *   relative_roll first_order | exact    (contact.h; default: the params file)
  *   friction      on | off               dampers on | off    (energy checks)
  *   bump_stop     rubber | steel | none  (default: the params file)
  *   tail_s        free vibration after the record (default 0)
@@ -263,9 +264,10 @@ static int read_keys(struct job *job, struct keys2d *k)
         return error_input(kv->path, kvfile_find(kv, "max_order")->line,
                            "max_order = %ld: expected 1 ... 5", k->max_order);
     if ((rc = kvfile_get_string(kv, "slab", &k->opt.slab, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "tread", &k->opt.tread, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.wheel_profile, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "rail_profile", &k->opt.rail_profile, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "tread", &k->opt.pair.tread, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "relative_roll", &k->opt.pair.relative_roll, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.pair.wheel, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "rail_profile", &k->opt.pair.rail, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "bump_stop", &k->opt.bump_stop, 0)) < 0 ||
         (rc = solver_keys_switch(kv, "friction", &k->opt.friction)) < 0 ||
         (rc = solver_keys_switch(kv, "dampers", &k->opt.dampers)) < 0)

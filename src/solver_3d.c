@@ -23,6 +23,7 @@
  *   history_dt_s         interval of the --history rows (default 5e-3 s)
  *   creep, dampers       on | off
  *   bump_stop            rubber | steel | none (default: the params file)
+ *   wheel_profile, rail_profile, tread, relative_roll  as solver_2d.c
  *   events               on (default) | off: CVODE restarts at contact and stop events
  *   initial_lateral_m    initial lateral offset of every wheelset (stability checks)
  * Flow: params -> model -> irregularity sample (seed) -> record (A, C) -> static
@@ -287,9 +288,10 @@ static int read_keys(struct job *job, struct keys3d *k)
     if ((rc = kvfile_get_string(kv, "integrator", &k->integrator, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "irregularity_params", &k->irr_params, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "track", &k->opt.track, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.wheel_profile, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "rail_profile", &k->opt.rail_profile, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "tread", &k->opt.tread, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.pair.wheel, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "rail_profile", &k->opt.pair.rail, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "tread", &k->opt.pair.tread, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "relative_roll", &k->opt.pair.relative_roll, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "bump_stop", &k->opt.bump_stop, 0)) < 0)
         return rc;
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))

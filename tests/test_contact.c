@@ -718,6 +718,26 @@ static void test_roll_search(void)
     }
     ok(worst < 2e-3, "d gap0/d ds and d gap0/d dphi are the derivatives of gap0 (400 points, "
        "worst %.1e; d/d dphi per 10 mm of arm)", worst);
+    /* At the flange root (ds 6.55-6.70 mm) two valleys 3-4 mm apart lie within 1 um of
+     * each other: ranked by a linear estimate along ds, the lookup once took the wrong
+     * one for the closest point (its gap and derivative off: FD error 3.8 at ds 6.61
+     * mm). Central differences every 1 um there, at 0 and +0.3 mrad. */
+    double root_worst = 0, root_at = 0;
+    for (int r = 0; r < 2; r++)
+        for (int k = 0; k <= 150; k++) {
+            double ds = 6.55e-3 + 1e-6 * k, dphi = 0.3e-3 * r;
+            struct contact_geometry g, a, b;
+            contact_table_lookup(&search, ds, dphi, &g);
+            contact_table_lookup(&search, ds - 1e-7, dphi, &a);
+            contact_table_lookup(&search, ds + 1e-7, dphi, &b);
+            double e = fabs((b.gap0_m - a.gap0_m) / 2e-7 - g.dgap0_dds);
+            if (e > root_worst) {
+                root_worst = e;
+                root_at = ds;
+            }
+        }
+    ok(root_worst < 1e-2, "flange root, ds 6.55-6.70 mm: d gap0/d ds is the derivative of the "
+       "closest gap (worst %.1e at %.3f mm)", root_worst, root_at * 1e3);
     struct contact_geometry g;
     contact_table_lookup(&search, 0.0, 2e-3, &g);
     ok(g.angle_rad > 0.055 && g.x_m < -0.009, "centred, the rail rolled 2 mrad outward: contact on "
