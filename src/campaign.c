@@ -144,18 +144,29 @@ static int is_analytic_spec(const char *s)
     return p != s && *p == ':';
 }
 
+/* A motion named by a path or a manifest (NAME.rec), not an analytic one, must be
+ * readable at plan time: the records and the vertical component (solver.vertical,
+ * solver.h). A bare data file name is looked up on the search path by the job. */
+static int check_motion_file(const char *what, const char *item, const char *file, long line)
+{
+    if (is_analytic_spec(item) || access(item, R_OK) == 0)
+        return RQ_OK;
+    size_t n = strlen(item);
+    if (strchr(item, '/') || (n > 4 && !strcmp(item + n - 4, ".rec")))
+        return error_input(file, line, "%s: cannot read '%s': %s", what, item, strerror(errno));
+    return RQ_OK;
+}
+
 static int text_item(struct campaign_axis *a, const struct axis_spec *sp, const char *item,
                      const char *file, long line)
 {
+    int rc;
     if (!strcmp(sp->job_key, "state") && strcmp(item, "A") && strcmp(item, "B") && strcmp(item, "C"))
         return error_input(file, line, "states: '%s' is not A, B or C", item);
     if (!strcmp(sp->job_key, "params") && access(item, R_OK) != 0)
         return error_input(file, line, "params: cannot read '%s': %s", item, strerror(errno));
-    if (!strcmp(sp->job_key, "record") && !is_analytic_spec(item) && access(item, R_OK) != 0) {
-        size_t n = strlen(item);
-        if (strchr(item, '/') || (n > 4 && !strcmp(item + n - 4, ".rec")))
-            return error_input(file, line, "records: cannot read '%s': %s", item, strerror(errno));
-    }
+    if (!strcmp(sp->job_key, "record") && (rc = check_motion_file("records", item, file, line)) < 0)
+        return rc;
     return push_value(a, item, file, line);
 }
 
@@ -189,8 +200,12 @@ static int parse_axis(struct campaign *c, const char *key, const struct axis_spe
         char *t = trim(item);
         if (!*t)
             rc = error_input(c->path, e->line, "%s: empty value in the list", e->key);
-        else if (!sp || sp->kind == AXIS_TEXT)
-            rc = sp ? text_item(a, sp, t, c->path, e->line) : push_value(a, t, c->path, e->line);
+        else if (!sp) {         /* a solver option; solver.vertical names a motion */
+            rc = strcmp(key, "vertical") ? RQ_OK : check_motion_file(e->key, t, c->path, e->line);
+            if (rc == RQ_OK)
+                rc = push_value(a, t, c->path, e->line);
+        } else if (sp->kind == AXIS_TEXT)
+            rc = text_item(a, sp, t, c->path, e->line);
         else
             rc = numeric_item(a, sp, t, c->path, e->line);
     }

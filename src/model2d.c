@@ -222,11 +222,10 @@ int model2d_eval(const struct model2d *m, double t, const double *y, double *ydo
     double f[MODEL2D_MAX_DOF], zdot[MODEL2D_CONTACTS];
     double ag = m->ground ? record_accel_at(m->ground, t) : 0.0;
     int rc = model2d_forces(m, y, ag, f, zdot, wheels);
-    if (m->ground_z) {  /* the vertical base motion: -m a_z on every vertical DOF */
-        double az = m->ground_z_factor * record_accel_at(m->ground_z, t);
-        for (int b = 0; b < m->n_bodies; b++)
-            f[3 * b + MODEL2D_Z] -= m->mass[3 * b + MODEL2D_Z] * az;
-    }
+    /* the vertical base motion: -m a_z on every vertical DOF (0 without one) */
+    double az = record_accel_scaled_at(m->ground_z, m->ground_z_factor, t);
+    for (int b = 0; b < m->n_bodies; b++)
+        f[3 * b + MODEL2D_Z] -= m->mass[3 * b + MODEL2D_Z] * az;
     if (ydot) {
         int nq = m->nq;
         for (int i = 0; i < nq; i++) {

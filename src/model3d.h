@@ -82,9 +82,13 @@
  * smooth-track equilibrium.
  * Left out: the spin moment (f33) and the longitudinal DOF.
  * Equations: M dv/dt = f(t, q, v) with M diagonal, f including gravity and the base
- * excitation -m a_g(t) on every lateral DOF; root functions (model3d_events) at every
+ * excitation -m a_g(t) on every lateral DOF and, with a vertical component (solver.h
+ * solver_keys_vertical, as the 2D model's ground_z), -m a_z(t) on every vertical DOF:
+ * the vehicle's bodies and wheelsets, the lumped rail sections, and on the FE track its
+ * rails and slabs (track_fe.h); the rigid track moves with the base. Root functions (model3d_events) at every
  * zone's contact and bump-stop impact, where solver_3d.c restarts CVODE. The struct is
- * immutable after init except 'ground', 'irr', 'speed_m_s', 'x0_m' and 'irr_ramp_m';
+ * immutable after init except 'ground', 'ground_z', 'ground_z_factor', 'irr',
+ * 'speed_m_s', 'x0_m' and 'irr_ramp_m';
  * the physics functions do no I/O and touch no globals.
  * Files: model3d.c (parameters, layout, kinematics, Jacobian pattern), model3d_forces.c
  * (suspension, stops, gravity, gyroscopic moments, model3d_forces / model3d_eval),
@@ -175,6 +179,10 @@ struct model3d {
     double speed_m_s, x0_m;
     double irr_ramp_m;                      /* irregularity faded in over x in [0, this] */
     const struct record *ground;            /* lateral ground acceleration; NULL: none */
+    /* vertical ground acceleration (up positive) = ground_z_factor * ground_z(t), m/s^2,
+     * on every vertical DOF as -m a_z(t) (NULL: none; model2d.h's) */
+    const struct record *ground_z;
+    double ground_z_factor;
     const struct irregularity *irr;         /* NULL: smooth track */
 };
 
@@ -191,11 +199,11 @@ struct model3d_wheel {
 
 int model3d_init(struct model3d *m, const struct kvfile *params, const struct model3d_options *opt);
 void model3d_release(struct model3d *m);
-/* Generalised forces at ground acceleration ag (no mass division, f[MODEL3D_NQ]) and the
- * bristle rates (zdot[MODEL3D_BRISTLES], may be NULL); wheels may be NULL. Returns 1
- * when a wheel left the contact table, else 0. */
-int model3d_forces(const struct model3d *m, double t, const double *y, double ag, double *f,
-                   double *zdot, struct model3d_wheel wheels[MODEL3D_WHEELS]);
+/* Generalised forces at the lateral and vertical ground accelerations ag, az (m/s^2; no
+ * mass division, f[MODEL3D_NQ]) and the bristle rates (zdot[MODEL3D_BRISTLES], may be
+ * NULL); wheels may be NULL. Returns 1 when a wheel left the contact table, else 0. */
+int model3d_forces(const struct model3d *m, double t, const double *y, double ag, double az,
+                   double *f, double *zdot, struct model3d_wheel wheels[MODEL3D_WHEELS]);
 int model3d_eval(const struct model3d *m, double t, const double *y, double *ydot,
                  struct model3d_wheel wheels[MODEL3D_WHEELS]);
 

@@ -147,7 +147,8 @@ int model3d_fe_eval(const struct model3d *m, double t, const double *y, double *
     const double *qf = y + MODEL3D_NY, *vf = qf + n;
     model3d_fe_vehicle_state(m, t, y, yb);
     double ag = m->ground ? record_accel_at(m->ground, t) : 0.0;
-    int rc = model3d_forces(m, t, yb, ag, f, ydot ? ydot + 2 * MODEL3D_NQ : NULL, wheels);
+    double az = record_accel_scaled_at(m->ground_z, m->ground_z_factor, t);
+    int rc = model3d_forces(m, t, yb, ag, az, f, ydot ? ydot + 2 * MODEL3D_NQ : NULL, wheels);
     if (!ydot)
         return rc;
     for (int i = 0; i < MODEL3D_NQ; i++) {
@@ -156,7 +157,7 @@ int model3d_fe_eval(const struct model3d *m, double t, const double *y, double *
         ydot[MODEL3D_NQ + i] = rail ? 0.0 : f[i] / m->mass[i];
     }
     double *acc = ydot + MODEL3D_NY + n;
-    track_fe_forces(&m->fe, qf, vf, ag, acc);
+    track_fe_forces(&m->fe, qf, vf, ag, az, acc);
     for (int w = 0; w < MODEL3D_WHEELS; w++)
         track_fe_add_load(&m->fe, w % 2, model3d_fe_xi(m, w / 2, t), &f[MODEL3D_RAIL_DOF(w, 0)], acc);
     for (int i = 0; i < n; i++) {
@@ -357,7 +358,7 @@ int model3d_fe_static_track(const struct model3d *m, const double *y_vehicle, do
     double f[MODEL3D_NQ];
     memcpy(y, y_vehicle, sizeof(double) * MODEL3D_NY);
     memset(y + MODEL3D_NY, 0, sizeof(double) * 2 * (size_t)n);
-    model3d_forces(m, 0.0, y_vehicle, 0.0, f, NULL, NULL);
+    model3d_forces(m, 0.0, y_vehicle, 0.0, 0.0, f, NULL, NULL);
     double *F = calloc((size_t)n, sizeof *F);
     if (!F)
         return error_run("out of memory");

@@ -1,7 +1,8 @@
-/* model3d_forces.c — the 3D model's generalised forces: gravity, base excitation,
- * suspension connectors with their preloads, the lateral bump stops, the lumped rails'
- * supports, the wheel-rail contacts (model3d_contact.c) and the wheelsets' gyroscopic
- * moments; model3d_eval divides by the diagonal mass. No I/O, no state. */
+/* model3d_forces.c — the 3D model's generalised forces: gravity, base excitation
+ * (lateral and vertical), suspension connectors with their preloads, the lateral bump
+ * stops, the lumped rails' supports, the wheel-rail contacts (model3d_contact.c) and the
+ * wheelsets' gyroscopic moments; model3d_eval divides by the diagonal mass. No I/O, no
+ * state. */
 #include "model3d.h"
 #include "job.h"
 
@@ -92,17 +93,31 @@ static void stops_force(const struct model3d *m, const double *q, const double *
     }
 }
 
-int model3d_forces(const struct model3d *m, double t, const double *y, double ag, double *f,
-                   double *zdot, struct model3d_wheel wheels[MODEL3D_WHEELS])
+/* The base excitation relative to the moving ground, -M iota a: ag on every lateral and
+ * az on every vertical DOF of the vehicle's bodies and of the lumped rail sections (on
+ * the rigid track they move with the base, on the FE track the FE rails take it,
+ * track_fe_forces). */
+static void base_force(const struct model3d *m, double ag, double az, double *f)
+{
+    for (int b = 0; b < MODEL3D_BODIES; b++) {
+        int i = MODEL3D_DOF_PER_BODY * b;
+        f[i + MODEL3D_Y] -= m->mass[i + MODEL3D_Y] * ag;
+        f[i + MODEL3D_Z] -= m->mass[i + MODEL3D_Z] * az;
+    }
+    for (int w = 0; w < MODEL3D_WHEELS && m->track == MODEL3D_TRACK_LUMPED; w++) {
+        f[MODEL3D_RAIL_DOF(w, 0)] -= m->mass[MODEL3D_RAIL_DOF(w, 0)] * ag;
+        f[MODEL3D_RAIL_DOF(w, 1)] -= m->mass[MODEL3D_RAIL_DOF(w, 1)] * az;
+    }
+}
+
+int model3d_forces(const struct model3d *m, double t, const double *y, double ag, double az,
+                   double *f, double *zdot, struct model3d_wheel wheels[MODEL3D_WHEELS])
 {
     const double *q = y, *v = y + MODEL3D_NQ, *z = y + 2 * MODEL3D_NQ;
     int clamped = 0;
     for (int i = 0; i < MODEL3D_NQ; i++)
         f[i] = -m->weight[i];
-    for (int b = 0; b < MODEL3D_BODIES; b++)
-        f[MODEL3D_DOF_PER_BODY * b + MODEL3D_Y] -= m->mass[MODEL3D_DOF_PER_BODY * b] * ag;
-    for (int w = 0; w < MODEL3D_WHEELS && m->track == MODEL3D_TRACK_LUMPED; w++)
-        f[MODEL3D_RAIL_DOF(w, 0)] -= m->mass[MODEL3D_RAIL_DOF(w, 0)] * ag;
+    base_force(m, ag, az, f);
     springs_force(m, q, v, f);      /* the fasteners too, on the lumped track */
     stops_force(m, q, v, f);
     for (int w = 0; w < MODEL3D_WHEELS; w++)
@@ -143,7 +158,8 @@ int model3d_eval(const struct model3d *m, double t, const double *y, double *ydo
 {
     double f[MODEL3D_NQ];
     double ag = m->ground ? record_accel_at(m->ground, t) : 0.0;
-    int rc = model3d_forces(m, t, y, ag, f, ydot ? ydot + 2 * MODEL3D_NQ : NULL, wheels);
+    double az = record_accel_scaled_at(m->ground_z, m->ground_z_factor, t);
+    int rc = model3d_forces(m, t, y, ag, az, f, ydot ? ydot + 2 * MODEL3D_NQ : NULL, wheels);
     if (ydot)
         for (int i = 0; i < MODEL3D_NQ; i++) {
             ydot[i] = y[MODEL3D_NQ + i];

@@ -40,7 +40,7 @@ static void static_forces(const struct model3d *m, const double *y, double *f,
                           struct model3d_wheel *wheels)
 {
     enum { R = MODEL3D_NQ - MODEL3D_VEHICLE_DOF };
-    model3d_forces(m, 0.0, y, 0.0, f, NULL, wheels);
+    model3d_forces(m, 0.0, y, 0.0, 0.0, f, NULL, wheels);
     if (m->track != MODEL3D_TRACK_FE)
         return;
     for (int i = 0; i < R; i++)

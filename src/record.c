@@ -569,6 +569,11 @@ double record_accel_at(const struct record *r, double t_s)
     return (1 - w) * r->accel_m_s2[i] + w * r->accel_m_s2[i + 1];
 }
 
+double record_accel_scaled_at(const struct record *r, double factor, double t_s)
+{
+    return r ? factor * record_accel_at(r, t_s) : 0.0;
+}
+
 double record_duration_s(const struct record *r)
 {
     return r->npts ? (double)(r->npts - 1) * r->dt_s : 0;

@@ -89,6 +89,9 @@ double record_pga(const struct record *r, double *signed_peak, double *t_peak_s)
 int record_scale_to_pga(struct record *r, double pga_m_s2);
 /* Linear interpolation between samples; 0 before t = 0 and after the last sample. */
 double record_accel_at(const struct record *r, double t_s);
+/* factor times record_accel_at (m/s^2); 0 when r is NULL: a component of the ground
+ * motion that a run does not have (the models' vertical base motion, solver.h). */
+double record_accel_scaled_at(const struct record *r, double factor, double t_s);
 double record_duration_s(const struct record *r);
 /* Two-column text (t in s, a in m/s^2, %.17g): reads back identically. */
 int record_write(const struct record *r, const char *path);

@@ -165,7 +165,7 @@ static int check_state(struct run2d *r, double t, const double *y,
     }
     /* W = integral of the base excitation's power -a_g sum m_y v_y (trapezoid) */
     double ag = m->ground ? record_accel_at(m->ground, t) : 0.0, power = 0.0;
-    double az = m->ground_z ? m->ground_z_factor * record_accel_at(m->ground_z, t) : 0.0;
+    double az = record_accel_scaled_at(m->ground_z, m->ground_z_factor, t);
     for (int b = 0; b < m->n_bodies; b++)
         power -= ag * m->mass[3 * b] * y[m->nq + 3 * b] +
                  az * m->mass[3 * b + MODEL2D_Z] * y[m->nq + 3 * b + MODEL2D_Z];

@@ -25,6 +25,10 @@
  *   bump_stop            rubber | steel | none (default: the params file)
  *   events               on (default) | off: CVODE restarts at contact and stop events
  *   initial_lateral_m    initial lateral offset of every wheelset (stability checks)
+ *   vertical             a vertical record (manifest or file), scaled as the horizontal
+ *                        one; or vertical_ratio, the vertical as R times the horizontal
+ *                        (solver.h, as model 2d; default none; applied with the record,
+ *                        so in States A and C)
  * Flow: params -> model -> irregularity sample (seed) -> record (A, C) -> static
  * equilibrium (KINSOL + KLU) -> CVODE/KLU (or Zhai) -> indices over the 8 wheels ->
  * peaks. max_qp_2m: the largest running mean of Q/P over 2 m of travel (2 / V seconds;
@@ -316,6 +320,10 @@ static int read_keys(struct job *job, struct keys3d *k)
         return error_input(kv->path, 0, "model 3d needs speed_kmh >= 0");
     if (k->earthquake && !job->record)
         return error_input(kv->path, 0, "state %s on model 3d needs a record", state);
+    const struct record *src = NULL;
+    double factor = 0;
+    if ((rc = solver_keys_vertical(job, NULL, NULL, &src, &factor)) < 0)
+        return rc;
     if (!k->earthquake && isnan(job->duration_s) && isnan(k->track_length_m))
         return error_input(kv->path, 0, "state B needs duration_s or track_length_m");
     if (!k->earthquake && isnan(job->duration_s) && !(job->speed_kmh > 0))
@@ -502,7 +510,7 @@ static int load_irregularity(const struct keys3d *k, long seed, struct irregular
 int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
 {
     struct kvfile params = {0};
-    struct record rec = {0};
+    struct record rec = {0}, vrec = {0};
     struct irregularity irr = {0};
     struct run3d *r = calloc(1, sizeof *r);
     struct keys3d k;
@@ -529,7 +537,9 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     }
     if (k.irregularity && (rc = load_irregularity(&k, job->seed, &irr)) < 0)
         goto done;
-    if (k.earthquake && (rc = solver_keys_motion(job, &rec, out)) < 0)
+    if (k.earthquake && ((rc = solver_keys_motion(job, &rec, out)) < 0 ||
+                         (rc = solver_keys_vertical(job, &rec, &vrec, &r->model.ground_z,
+                                                    &r->model.ground_z_factor)) < 0))
         goto done;
     double v = job->speed_kmh / 3.6;
     double t_end = !isnan(job->duration_s) ? job->duration_s
@@ -615,6 +625,7 @@ done:
         model3d_release(&r->model);
     irregularity_release(&irr);
     record_release(&rec);
+    record_release(&vrec);
     kvfile_release(&params);
     free(y);
     free(r);

@@ -210,6 +210,7 @@ static int add_rail(struct track_fe *t, struct triplets *tr, const struct track_
                 m[TRACK_FE_WX] += t->mass_per_m * L * L * L / 78.0;
                 m[TRACK_FE_PHI] += 0.5 * p->rho * ip * L;
                 t->lateral[track_fe_dof(t, e + s, rail, TRACK_FE_V)] = 1.0;
+                t->vertical[track_fe_dof(t, e + s, rail, TRACK_FE_W)] = 1.0;
             }
         }
     return RQ_OK;
@@ -255,6 +256,7 @@ static int add_slab(struct track_fe *t, struct triplets *tr, const struct track_
     for (int c = 0; c < TRACK_FE_SLAB_DOF; c++)
         t->mass[track_fe_slab_dof(t, s, c)] = inertia[c];
     t->lateral[track_fe_slab_dof(t, s, 0)] = 1.0;
+    t->vertical[track_fe_slab_dof(t, s, 1)] = 1.0;
     int y = track_fe_slab_dof(t, s, 0), z = track_fe_slab_dof(t, s, 1), r = track_fe_slab_dof(t, s, 2);
     int pi = track_fe_slab_dof(t, s, 3), yw = track_fe_slab_dof(t, s, 4);
     for (int i = -1; i <= 1; i += 2)
@@ -291,7 +293,8 @@ int track_fe_init(struct track_fe *t, const struct track_fe_params *p, double ra
     t->mass_per_m = p->rho * p->area;
     t->mass = calloc((size_t)t->n_dof, sizeof *t->mass);
     t->lateral = calloc((size_t)t->n_dof, sizeof *t->lateral);
-    int rc = t->mass && t->lateral ? RQ_OK : error_run("out of memory");
+    t->vertical = calloc((size_t)t->n_dof, sizeof *t->vertical);
+    int rc = t->mass && t->lateral && t->vertical ? RQ_OK : error_run("out of memory");
     if (rc >= 0)
         rc = add_rail(t, &tr, p);
     for (int s = 0; s < t->n_slabs && rc >= 0; s++) {
@@ -315,6 +318,7 @@ void track_fe_release(struct track_fe *t)
 {
     free(t->mass);
     free(t->lateral);
+    free(t->vertical);
     free(t->col_ptr);
     free(t->row_idx);
     free(t->k);
@@ -322,10 +326,11 @@ void track_fe_release(struct track_fe *t)
     *t = (struct track_fe){0};
 }
 
-void track_fe_forces(const struct track_fe *t, const double *q, const double *v, double ag, double *f)
+void track_fe_forces(const struct track_fe *t, const double *q, const double *v, double ag,
+                     double az, double *f)
 {
     for (int i = 0; i < t->n_dof; i++)
-        f[i] = -t->mass[i] * t->lateral[i] * ag;
+        f[i] = -t->mass[i] * (t->lateral[i] * ag + t->vertical[i] * az);
     for (int j = 0; j < t->n_dof; j++)      /* K and C symmetric: column j gives row j */
         for (int p = t->col_ptr[j]; p < t->col_ptr[j + 1]; p++)
             f[t->row_idx[p]] -= t->k[p] * q[j] + t->c[p] * v[j];

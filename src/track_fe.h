@@ -29,7 +29,9 @@
  * its ends.
  * THE WINDOW. track_fe_slabs slabs (the mesh coordinate x from 0 at the window's rear
  * end to n_slabs L at its front), free rail ends. Equations relative to the moving
- * ground: M dv/dt = F - K q - C v - M iota a_g, iota 1 on every lateral DOF; the track's
+ * ground: M dv/dt = F - K q - C v - M iota a_g - M iota_z a_z, iota 1 on every lateral
+ * DOF, iota_z 1 on every vertical one (the rails' w, the slabs' z; a rigid translation
+ * of the base leaves the slopes and rolls at zero); the track's
  * own weight is carried by the fasteners' and mortar's preload at q = 0 (the track is
  * linear: both cancel, neither appears). K, C: CSC, one symmetric pattern.
  * Owns: every array in struct track_fe (track_fe_release frees them). No I/O. */
@@ -60,6 +62,7 @@ struct track_fe {
     double mass_per_m;
     double *mass;                   /* diagonal [n_dof] */
     double *lateral;                /* iota: 1 on the lateral DOF [n_dof] */
+    double *vertical;               /* iota_z: 1 on the vertical DOF [n_dof] */
     int *col_ptr, *row_idx, nnz;    /* K and C share this pattern (diagonal included) */
     double *k, *c;
 };
@@ -74,8 +77,10 @@ void track_fe_release(struct track_fe *t);
 
 int track_fe_dof(const struct track_fe *t, int node, int rail, int c);
 int track_fe_slab_dof(const struct track_fe *t, int slab, int c);
-/* f = -K q - C v - M iota ag (f[n_dof], overwritten). */
-void track_fe_forces(const struct track_fe *t, const double *q, const double *v, double ag, double *f);
+/* f = -K q - C v - M iota ag - M iota_z az (f[n_dof], overwritten; ag, az the lateral
+ * and vertical ground accelerations, m/s^2). */
+void track_fe_forces(const struct track_fe *t, const double *q, const double *v, double ag,
+                     double az, double *f);
 /* The rail 'rail' at mesh coordinate x (0 <= x <= length_m): lateral, vertical
  * displacement and roll of its centroid, u[3], and their rates ud[3] (may be NULL). */
 void track_fe_rail_at(const struct track_fe *t, const double *q, const double *v, int rail,

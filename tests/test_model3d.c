@@ -480,9 +480,9 @@ static void sub_stiffness(struct model3d *m, const double *y0, double *k, double
     for (int j = 0; j < SUB_N; j++) {
         memcpy(y, y0, sizeof y);
         y[j] += 1e-7;
-        model3d_forces(m, 0, y, 0.0, fp, NULL, NULL);
+        model3d_forces(m, 0, y, 0.0, 0.0, fp, NULL, NULL);
         y[j] -= 2e-7;
-        model3d_forces(m, 0, y, 0.0, fm, NULL, NULL);
+        model3d_forces(m, 0, y, 0.0, 0.0, fm, NULL, NULL);
         for (int i = 0; i < SUB_N; i++)
             k[i * SUB_N + j] = -(fp[i] - fm[i]) / 2e-7;
     }
@@ -732,7 +732,7 @@ static void test_blend_continuous(void)
     struct model3d_wheel wh[MODEL3D_WHEELS];
     for (double V = lo - 0.1; V <= hi + 0.1; V += 1e-3) {
         m.speed_m_s = V;
-        model3d_forces(&m, 0, y, 0, f, NULL, wh);
+        model3d_forces(&m, 0, y, 0, 0, f, NULL, wh);
         double t = wh[0].creep_t_n;
         mu_n = m.mu * wh[0].normal_n[0];
         if (!isnan(prev))
@@ -743,7 +743,7 @@ static void test_blend_continuous(void)
         double V = e == 0 ? lo : hi, t[2];
         for (int k = 0; k < 2; k++) {
             m.speed_m_s = V + (k == 0 ? -1e-9 : 1e-9);
-            model3d_forces(&m, 0, y, 0, f, NULL, wh);
+            model3d_forces(&m, 0, y, 0, 0, f, NULL, wh);
             t[k] = wh[0].creep_t_n;
         }
         edge = fmax(edge, fabs(t[1] - t[0]));
@@ -795,32 +795,8 @@ static void test_superposition(void)
  * (lift and relative lateral displacement below 0.01 mm, a bristle's elastic
  * deflection, compared absolutely), on El Centro (its first 10 s, with the real records)
  * and the five-cycle 1 Hz sine at 0.05, 0.1 and 0.3 g, flange contact included (the
- * wheels reach the gauge shoulder on the sine from 0.1 g and on El Centro at 0.3 g). */
-static int run_pair(const char *rec, const char *dur, double pga_g, struct peaks *p3, struct peaks *p2)
-{
-    char pga[32], r[256];
-    snprintf(pga, sizeof pga, "pga_g=%g", pga_g);
-    snprintf(r, sizeof r, "record=%s", rec);
-    int rc = solve(p3, "state=C", "speed_kmh=0", r, pga, dur, NULL);
-    char *words[] = {"model=2d", "state=C", r, pga, (char *)dur};
-    struct job job;
-    if (job_load(&job, NULL, 5, words) == 0) {
-        peaks_init(p2);
-        rc |= solver_run_2d(&job, NULL, p2);
-    } else {
-        rc = -1;
-    }
-    job_release(&job);
-    return rc;
-}
-
-static double rel_diff(double a, double b, double floor_abs)
-{
-    if (fabs(a) < floor_abs && fabs(b) < floor_abs)
-        return 0.0;
-    return fabs(a - b) / fmax(fabs(a), fabs(b));
-}
-
+ * wheels reach the gauge shoulder on the sine from 0.1 g and on El Centro at 0.3 g;
+ * with the vertical component: test_model3d_vertical.c). */
 static void test_against_2d(void)
 {
     static const char *const recs[2] = {"records/elcentro-1940-ns.rec", "sine:5:1"};
@@ -834,10 +810,11 @@ static void test_against_2d(void)
                 continue;
             }
             struct peaks p3, p2;
-            int rc = run_pair(recs[i], durs[i], pga[j], &p3, &p2);
-            double d[4] = {rel_diff(p3.max_qp, p2.max_qp, 0), rel_diff(p3.max_unloading, p2.max_unloading, 0),
-                           rel_diff(p3.max_lift_mm, p2.max_lift_mm, 0.01),
-                           rel_diff(p3.max_rel_lat_mm, p2.max_rel_lat_mm, 0.01)};
+            int rc = solve_pair(recs[i], durs[i], pga[j], NULL, &p3, &p2);
+            double d[4] = {solve_rel_diff(p3.max_qp, p2.max_qp, 0),
+                           solve_rel_diff(p3.max_unloading, p2.max_unloading, 0),
+                           solve_rel_diff(p3.max_lift_mm, p2.max_lift_mm, 0.01),
+                           solve_rel_diff(p3.max_rel_lat_mm, p2.max_rel_lat_mm, 0.01)};
             double worst = fmax(fmax(d[0], d[1]), fmax(d[2], d[3]));
             const char *name = i == 0 ? "El Centro" : "1 Hz sine";
             ok(rc == 0 && worst < 0.03, "%s at %g g at rest, 3D / 2D: max Q/P %.4f / %.4f, dP/P %.4f / %.4f, "

@@ -76,6 +76,49 @@ static void test_static(void)
     kvfile_release(&kv);
 }
 
+/* The vertical base motion on the FE track (track_fe.h): -M iota_z a_z with iota_z 1 on
+ * the rails' w and the slabs' z, so the window takes -(2 m' length + the slabs' mass) a_z
+ * in all (the HRZ masses of the translations sum to m' per metre of rail), and the
+ * slopes, rolls, lateral DOF and the slabs' rotations none. */
+static void test_base_force(void)
+{
+    struct kvfile kv;
+    struct model3d m;
+    if (!ok(load(&m, &kv, "fe") == 0, "3D model on the FE track loads (base force)")) {
+        kvfile_release(&kv);
+        return;
+    }
+    const struct track_fe *t = &m.fe;
+    const struct track_fe_params *p = &m.fe_params;
+    int n = t->n_dof;
+    double *zero = calloc(2 * (size_t)n, sizeof(double)), *f = malloc(sizeof(double) * (size_t)n);
+    double az = 1.5, sum = 0, other = 0;
+    if (zero && f) {
+        track_fe_forces(t, zero, zero + n, 0.0, az, f);
+        for (int i = 0; i < n; i++)
+            sum += f[i];
+        for (int node = 0; node < t->n_nodes; node++)
+            for (int rail = 0; rail < 2; rail++)
+                for (int c = 0; c < TRACK_FE_NODE_DOF; c++)
+                    if (c != TRACK_FE_W)
+                        other = fmax(other, fabs(f[track_fe_dof(t, node, rail, c)]));
+        for (int s = 0; s < t->n_slabs && t->slabs_free; s++)
+            for (int c = 0; c < TRACK_FE_SLAB_DOF; c++)
+                if (c != 1)
+                    other = fmax(other, fabs(f[track_fe_slab_dof(t, s, c)]));
+    }
+    double slabs = t->slabs_free ? t->n_slabs * p->slab_density * p->slab_length * p->slab_width *
+                                       p->slab_thickness : 0.0;
+    double hand = -(2 * t->mass_per_m * t->length_m + slabs) * az;
+    ok(zero && f && fabs(sum / hand - 1) < 1e-12 && other == 0.0,
+       "FE track: a_z = %g m/s^2 is -M iota_z a_z: %.1f N in all against -(rails %.0f kg + slabs %.0f kg) "
+       "a_z, none on the other DOF", az, sum, 2 * t->mass_per_m * t->length_m, slabs);
+    free(zero);
+    free(f);
+    model3d_release(&m);
+    kvfile_release(&kv);
+}
+
 /* ---- a constant load moving over the track alone --------------------------------------- */
 
 struct moving {
@@ -95,7 +138,7 @@ static int moving_rhs(double t, const double *y, double *ydot, void *user)
 {
     struct moving *mv = user;
     int n = mv->t->n_dof;
-    track_fe_forces(mv->t, y, y + n, 0.0, ydot + n);
+    track_fe_forces(mv->t, y, y + n, 0.0, 0.0, ydot + n);
     load_at(mv, t, ydot + n);
     for (int i = 0; i < n; i++) {
         ydot[i] = y[n + i];
@@ -202,6 +245,17 @@ static void test_runs(void)
     ok(a == 0 && b == 0 && fabs(fe.max_qp / lumped.max_qp - 1) < 0.05,
        "at rest, 2 Hz sine at 0.1 g for 0.5 s: max Q/P on the FE track %.4f, lumped %.4f (%+.2f %%)",
        fe.max_qp, lumped.max_qp, 100 * (fe.max_qp / lumped.max_qp - 1));
+    /* with the vertical component (vertical_ratio = 1): the wheel loads alike */
+    struct peaks fe_z, lumped_z;
+    a = solve(&fe_z, "state=C", "track=fe", "record=sine:2:1", "pga_g=0.1", "duration_s=0.5",
+              "vertical_ratio=1", NULL);
+    b = solve(&lumped_z, "state=C", "track=lumped", "record=sine:2:1", "pga_g=0.1", "duration_s=0.5",
+              "vertical_ratio=1", NULL);
+    ok(a == 0 && b == 0 && fabs(fe_z.max_p_kn / lumped_z.max_p_kn - 1) < 0.01 &&
+       fabs(fe_z.min_p_kn / lumped_z.min_p_kn - 1) < 0.01,
+       "with a vertical of the same motion: max P on the FE track %.3f kN, lumped %.3f; min P %.3f, %.3f "
+       "(without: max P %.3f, %.3f)", fe_z.max_p_kn, lumped_z.max_p_kn, fe_z.min_p_kn, lumped_z.min_p_kn,
+       fe.max_p_kn, lumped.max_p_kn);
     double fill = fmin(fe.klu_fill_amd, fe.klu_fill_colamd);
     ok(a == 0 && fe.states > 5000 && fe.jac_nnz > fe.states && fill >= fe.jac_nnz,
        "the peaks row reports the system: %.0f states, %.0f nonzeros, KLU's factors %.0f (AMD) "
@@ -245,6 +299,7 @@ static void test_window(void)
 int main(void)
 {
     test_static();
+    test_base_force();
     test_moving_load();
     test_runs();
     test_window();
