@@ -164,17 +164,18 @@ sensitivity: deps
 	$(BUILD)/railquake run sensitivity; status=$$?; \
 	$(BUILD)/railquake reduce sensitivity && exit $$status
 
-# Vertical shaking: the threshold with and without the vertical component
-# (jobs/vertical.campaign: El Centro RSN6 180 alone and with its UP component;
-# jobs/vertical-ratio.campaign: the six paper records with a vertical of 2/3 of the
-# horizontal) into results/vertical/ and results/vertical-ratio/.
+# Vertical shaking: the threshold with and without the vertical component, in 2D
+# (jobs/vertical.campaign: El Centro RSN6 180 alone and with its UP component, both 2D
+# sets; jobs/vertical-ratio.campaign: the six paper records with a vertical of 2/3 of the
+# horizontal) and in 3D (jobs/vertical3d-0.campaign, jobs/vertical3d-300.campaign: El
+# Centro RSN6 180 alone and with UP, crh-3d, State C at 0 and 300 km/h) into
+# results/vertical/, results/vertical-ratio/, results/vertical3d-0/, results/vertical3d-300/.
+VERTICAL_CAMPAIGNS = vertical vertical-ratio vertical3d-0 vertical3d-300
 vertical: deps
 	$(MAKE) all
-	$(BUILD)/railquake plan jobs/vertical.campaign
-	$(BUILD)/railquake plan jobs/vertical-ratio.campaign
-	$(BUILD)/railquake run vertical; s1=$$?; $(BUILD)/railquake run vertical-ratio; s2=$$?; \
-	$(BUILD)/railquake reduce vertical && $(BUILD)/railquake reduce vertical-ratio && \
-	exit $$((s1 | s2))
+	for c in $(VERTICAL_CAMPAIGNS); do $(BUILD)/railquake plan jobs/$$c.campaign || exit 1; done
+	status=0; for c in $(VERTICAL_CAMPAIGNS); do $(BUILD)/railquake run $$c || status=1; done; \
+	for c in $(VERTICAL_CAMPAIGNS); do $(BUILD)/railquake reduce $$c || exit 1; done; exit $$status
 
 # The paper's 50 gal explained (jobs/paper-gap.campaign: El Centro and Tianjin, both 2D
 # sets, cumulative steps toward a lower threshold) into results/paper-gap/{steps.csv,report.html}.
