@@ -341,14 +341,19 @@ static void choose(const struct contact_point *lo, const struct contact_point *h
     double ds_sl = sl_hi[0] - sl_lo[0], sg = ds_sl < 0 ? -1.0 : 1.0;
     double psi = h / (h + b) * (1 - rr) * (1 - rr);
     double dpsi_dh = b / ((h + b) * (h + b)) * (1 - rr) * (1 - rr) - h / (h + b) * 2 * (1 - rr) / CONTACT_RIDGE_M;
-    double k = CONTACT_MERGE_DS_M * fabs(ds_sl) * psi, q = k - (hi->gap0_m - lo->gap0_m);
+    double k = CONTACT_MERGE_DS_M * fabs(ds_sl) * psi, q;
+    int capped = k > CONTACT_MERGE_MAX_M;
+    if (capped)
+        k = CONTACT_MERGE_MAX_M;
+    q = k - (hi->gap0_m - lo->gap0_m);
     if (!(q > 0) || !(k > 0))
         return;
     double w = q / (2 * k), ds_dk = -q * (2 * k - q) / (4 * k * k);
     double gk[2], gw[2];
     double dlo[2] = {lo->dgap0_dds, lo->dgap0_ddphi}, dhi[2] = {hi->dgap0_dds, hi->dgap0_ddphi};
     for (int p = 0; p < 2; p++) {
-        gk[p] = CONTACT_MERGE_DS_M * (sg * (sl_hi[1 + p] - sl_lo[1 + p]) * psi + fabs(ds_sl) * dpsi_dh * dh[p]);
+        gk[p] = capped ? 0.0
+                       : CONTACT_MERGE_DS_M * (sg * (sl_hi[1 + p] - sl_lo[1 + p]) * psi + fabs(ds_sl) * dpsi_dh * dh[p]);
         gw[p] = (gk[p] - (dhi[p] - dlo[p])) / (2 * k) - q * gk[p] / (2 * k * k);
     }
     double v = 1.0 - w;
@@ -483,7 +488,7 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
     profile_hermite_basis(fu, a.b, a.db);
     samples_all(&a, G);
     struct contact_point m, sec;
-    struct stat_point p1, p2, ridge;
+    struct stat_point p1 = {0}, p2 = {0}, ridge;
     size_t jr = 0;
     memset(g, 0, sizeof *g);
     contact_point_none(&sec);

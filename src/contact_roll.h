@@ -28,8 +28,11 @@
 #include "contact.h"
 
 /* Lateral sample step of the gap profiles (m): the cubic Hermite with exact slopes
- * errs by step^4 |G''''| / 384, below 0.01 um on the flange root's 15 mm radius. */
-#define CONTACT_ROLL_STEP_M 0.5e-3
+ * errs by step^4 |G''''| / 384, and over x the steep gauge corner's curvature grows by
+ * (1 + z'^2)^(3/2) (25 times at the flank's 70 degrees): at 0.5 mm the flank valley lay
+ * 2.4 um too deep and the closest gap jumped by that much where it took over from the
+ * root; at 0.1 mm the search is within 1.5 um of the exact geometry up to 3 mrad. */
+#define CONTACT_ROLL_STEP_M 0.1e-3
 /* The passage of the main point from one valley of the gap to another (contact_roll.c,
  * choose) is spread over CONTACT_MERGE_DS_M of lateral shift: chosen, the 0.1 mm cell
  * of the contact tables that smoothed it before (a crown-to-shoulder exchange on
@@ -39,8 +42,13 @@
  * enters the blend over CONTACT_MERGE_BIRTH_M of ridge height (chosen, 1 um). */
 #define CONTACT_MERGE_DS_M 0.1e-3
 #define CONTACT_MERGE_BIRTH_M 1e-6
-/* Most samples a gap profile may have (a rail head with its margins is ~80 mm). */
-#define CONTACT_ROLL_MAX_SAMPLES 400
+/* The smooth minimum lies at most k / 4 below the closer valley: k is capped at
+ * CONTACT_MERGE_MAX_M (chosen: 4 um, at most 1 um deeper, against the 61 um static
+ * approach), since between the flange root and the flank (0.9 and 2.6 in slope) the
+ * uncapped k of 170 um put the closest gap 25 um below both valleys. */
+#define CONTACT_MERGE_MAX_M 4e-6
+/* Most samples a gap profile may have (a rail head with its margins is ~80 mm: 800). */
+#define CONTACT_ROLL_MAX_SAMPLES 1000
 
 /* Node data of one sample: g, A and their derivatives in x, ds and both. */
 struct contact_roll_sample {

@@ -718,26 +718,43 @@ static void test_roll_search(void)
     }
     ok(worst < 2e-3, "d gap0/d ds and d gap0/d dphi are the derivatives of gap0 (400 points, "
        "worst %.1e; d/d dphi per 10 mm of arm)", worst);
-    /* At the flange root (ds 6.55-6.70 mm) two valleys 3-4 mm apart lie within 1 um of
-     * each other: ranked by a linear estimate along ds, the lookup once took the wrong
-     * one for the closest point (its gap and derivative off: FD error 3.8 at ds 6.61
-     * mm). Central differences every 1 um there, at 0 and +0.3 mrad. */
-    double root_worst = 0, root_at = 0;
-    for (int r = 0; r < 2; r++)
-        for (int k = 0; k <= 150; k++) {
-            double ds = 6.55e-3 + 1e-6 * k, dphi = 0.3e-3 * r;
-            struct contact_geometry g, a, b;
-            contact_table_lookup(&search, ds, dphi, &g);
+    /* At the flange root (ds 6.5-6.75 mm) the closest point passes from the root to the
+     * flank, 3-4 mm apart, through a nearly flat gap (two valleys within 1 um): the
+     * search once ranked the valleys by a linear estimate (d gap0/d ds off by 3.8 at
+     * 6.61 mm), sampled the steep gauge corner too coarsely (the flank valley 2.4 um
+     * too deep) and smoothed the passage 25 um below both valleys; each made the
+     * closest gap jump by 2-30 um within 1 um of lateral shift. Every 1 um there, at
+     * -6 ... 6 mrad: no jump beyond the slope's (1.5 um of slack), and the derivative
+     * that of the gap (central differences, outside the passages' kinks). */
+    double jump = 0, jump_at = 0, jump_roll = 0, root_worst = 0, root_at = 0;
+    for (int r = -6; r <= 6; r++) {
+        double dphi = 1e-3 * r;
+        struct contact_geometry g0, g1, a, b;
+        contact_table_lookup(&search, 6.5e-3, dphi, &g0);
+        for (int k = 1; k <= 250; k++) {
+            double ds = 6.5e-3 + 1e-6 * k;
+            contact_table_lookup(&search, ds, dphi, &g1);
+            double ex = fabs(g1.gap0_m - g0.gap0_m) - 1e-6 * fmax(fabs(g0.dgap0_dds), fabs(g1.dgap0_dds));
+            if (ex > jump) {
+                jump = ex;
+                jump_at = ds;
+                jump_roll = dphi;
+            }
             contact_table_lookup(&search, ds - 1e-7, dphi, &a);
             contact_table_lookup(&search, ds + 1e-7, dphi, &b);
-            double e = fabs((b.gap0_m - a.gap0_m) / 2e-7 - g.dgap0_dds);
-            if (e > root_worst) {
+            double e = fabs((b.gap0_m - a.gap0_m) / 2e-7 - g1.dgap0_dds);
+            if (r == 0 && e > root_worst) {
                 root_worst = e;
                 root_at = ds;
             }
+            g0 = g1;
         }
-    ok(root_worst < 1e-2, "flange root, ds 6.55-6.70 mm: d gap0/d ds is the derivative of the "
-       "closest gap (worst %.1e at %.3f mm)", root_worst, root_at * 1e3);
+    }
+    ok(jump < 1.5e-6, "flange root, ds 6.5-6.75 mm, -6 ... 6 mrad: the closest gap continuous (the "
+       "largest step beyond its slope %.2f um, at %.3f mm and %+.0f mrad)", jump * 1e6,
+       jump_at * 1e3, jump_roll * 1e3);
+    ok(root_worst < 5e-2, "... and at zero roll d gap0/d ds its derivative (worst %.1e at %.3f mm)",
+       root_worst, root_at * 1e3);
     struct contact_geometry g;
     contact_table_lookup(&search, 0.0, 2e-3, &g);
     ok(g.angle_rad > 0.055 && g.x_m < -0.009, "centred, the rail rolled 2 mrad outward: contact on "
