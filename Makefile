@@ -168,9 +168,10 @@ sensitivity: deps
 # (jobs/vertical.campaign: El Centro RSN6 180 alone and with its UP component, both 2D
 # sets; jobs/vertical-ratio.campaign: the six paper records with a vertical of 2/3 of the
 # horizontal) and in 3D (jobs/vertical3d-0.campaign, jobs/vertical3d-300.campaign: El
-# Centro RSN6 180 alone and with UP, crh-3d, State C at 0 and 300 km/h) into
-# results/vertical/, results/vertical-ratio/, results/vertical3d-0/, results/vertical3d-300/.
-VERTICAL_CAMPAIGNS = vertical vertical-ratio vertical3d-0 vertical3d-300
+# Centro RSN6 180 alone and with UP, crh-3d, State C at 0 and 300 km/h;
+# jobs/vertical3d-ratio.campaign: the six paper records with 2/3 of the horizontal, at
+# rest) into results/NAME/ for each of VERTICAL_CAMPAIGNS.
+VERTICAL_CAMPAIGNS = vertical vertical-ratio vertical3d-0 vertical3d-300 vertical3d-ratio
 vertical: deps
 	$(MAKE) all
 	for c in $(VERTICAL_CAMPAIGNS); do $(BUILD)/railquake plan jobs/$$c.campaign || exit 1; done
