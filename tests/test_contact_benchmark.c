@@ -25,6 +25,7 @@
  * the track plane (CONTACT user guide, "Wheelset degrees of freedom"), so the tape
  * circle moves by -r_nom sin(roll) laterally. */
 #include "contact.h"
+#include "contact_roll.h"
 #include "error.h"
 #include "tap.h"
 
@@ -90,10 +91,61 @@ static double gap(const struct profile *w, const struct profile *r, double shift
     return profile_height(w, x - shift, NULL) - profile_height(r, x, NULL);
 }
 
+/* Every case and wheel of ref against the lookup of table t: our contact point and
+ * CONTACT's in one patch, the angles within 0.015 rad; *worst_y the largest position
+ * difference (mm). */
+static void compare(const struct contact_table *t, const char *what, const struct profile *wheel,
+                    const struct profile *rail, struct ref_case ref[2][NCASE], double r_nom, double b,
+                    double *worst_y_out)
+{
+    double worst_y = 0, worst_a = 0, worst_in = 0;
+    int same_patch = 1, angle_ok = 1;
+    tap_diag("case  Y mm  roll mrad | side  ours y mm  angle | CONTACT y mm  angle | dy mm  da rad");
+    for (int side = 0; side < 2; side++) {
+        double sg = side ? 1.0 : -1.0;      /* field side in CONTACT's y (to the right) */
+        for (int k = 0; k < NCASE; k++) {
+            const struct ref_case *c = &ref[side][k];
+            double phi = c->roll_rad, Y = c->y_mm * 1e-3;
+            double ds = sg * (sg * b * cos(phi) - r_nom * sin(phi) + Y) - b;
+            double dphi = -sg * phi;
+            struct contact_geometry g;
+            contact_table_lookup(t, ds, dphi, &g);
+            double y_ours = sg * (b - t->offset_m + g.x_m) * 1e3, a_ours = -sg * g.angle_rad;
+            /* the same patch: both points within CONTACT's approach of the direct minimum */
+            struct profile w = {0};
+            if (profile_rotated(&w, wheel, dphi) != 0) {
+                ok(0, "out of memory");
+                return;
+            }
+            double shift = t->offset_m + ds, gmin = INFINITY;
+            for (double x = rail->s_m[0]; x <= rail->s_m[rail->n - 1]; x += 1e-6)
+                gmin = fmin(gmin, gap(&w, rail, shift, x));
+            double xc = sg * c->ycp_mm * 1e-3 - (b - t->offset_m);
+            double in_c = gap(&w, rail, shift, xc) - gmin, in_o = gap(&w, rail, shift, g.x_m) - gmin;
+            profile_release(&w);
+            double app = c->approach_mm * 1e-3;
+            same_patch &= in_c < app && in_o < app;
+            worst_in = fmax(worst_in, fmax(in_c, in_o) / app);
+            angle_ok &= fabs(a_ours - c->delta_rad) <= 0.015;
+            worst_y = fmax(worst_y, fabs(y_ours - c->ycp_mm));
+            worst_a = fmax(worst_a, fabs(a_ours - c->delta_rad));
+            tap_diag("%3d %5.1f %7.3f | %s %9.3f %7.4f | %9.3f %7.4f | %6.3f %7.4f", k + 1, c->y_mm,
+                     phi * 1e3, side ? "R" : "L", y_ours, a_ours, c->ycp_mm, c->delta_rad,
+                     y_ours - c->ycp_mm, a_ours - c->delta_rad);
+        }
+    }
+    ok(same_patch, "%s, every case: ours and CONTACT's contact point in one patch (gap above the "
+       "minimum at most %.2f of CONTACT's approach); largest position difference %.3f mm",
+       what, worst_in, worst_y);
+    ok(angle_ok, "%s, every case: contact angle within 0.015 rad of CONTACT's (largest %.4f rad)",
+       what, worst_a);
+    *worst_y_out = worst_y;
+}
+
 int main(void)
 {
     struct profile wheel = {0}, rail = {0};
-    struct contact_table t = {0};
+    struct contact_table t = {0}, one = {0};
     struct ref_case ref[2][NCASE];
     if (access(DIR "MBench_S1002_v3.prw", R_OK) != 0 || access(DIR "mbench_a22_right.ref_out", R_OK) != 0)
         tap_skip_all(DIR " is absent: the benchmark is read from ../shared, never copied");
@@ -120,47 +172,14 @@ int main(void)
     /* CONTACT places the rail by the same gauge point: its rail origin lies at
      * 751.8726 - (-8.6600) = 760.5326 mm from the track centre (case 1, YCP(TR) - YCP(R)). */
     is_close(b - t.offset_m, 0.7605326, 2e-6, "rail placed at the gauge point as CONTACT places it");
-    double worst_y = 0, worst_a = 0, worst_in = 0;
-    int same_patch = 1, angle_ok = 1;
-    tap_diag("case  Y mm  roll mrad | side  ours y mm  angle | CONTACT y mm  angle | dy mm  da rad");
-    for (int side = 0; side < 2; side++) {
-        double sg = side ? 1.0 : -1.0;      /* field side in CONTACT's y (to the right) */
-        for (int k = 0; k < NCASE; k++) {
-            const struct ref_case *c = &ref[side][k];
-            double phi = c->roll_rad, Y = c->y_mm * 1e-3;
-            double ds = sg * (sg * b * cos(phi) - r_nom * sin(phi) + Y) - b;
-            double dphi = -sg * phi;
-            struct contact_geometry g;
-            contact_table_lookup(&t, ds, dphi, &g);
-            double y_ours = sg * (b - t.offset_m + g.x_m) * 1e3, a_ours = -sg * g.angle_rad;
-            /* the same patch: both points within CONTACT's approach of the direct minimum */
-            struct profile w = {0};
-            if (profile_rotated(&w, &wheel, dphi) != 0) {
-                ok(0, "out of memory");
-                goto done;
-            }
-            double shift = t.offset_m + ds, gmin = INFINITY;
-            for (double x = rail.s_m[0]; x <= rail.s_m[rail.n - 1]; x += 1e-6)
-                gmin = fmin(gmin, gap(&w, &rail, shift, x));
-            double xc = sg * c->ycp_mm * 1e-3 - (b - t.offset_m);
-            double in_c = gap(&w, &rail, shift, xc) - gmin, in_o = gap(&w, &rail, shift, g.x_m) - gmin;
-            profile_release(&w);
-            double app = c->approach_mm * 1e-3;
-            same_patch &= in_c < app && in_o < app;
-            worst_in = fmax(worst_in, fmax(in_c, in_o) / app);
-            angle_ok &= fabs(a_ours - c->delta_rad) <= 0.015;
-            worst_y = fmax(worst_y, fabs(y_ours - c->ycp_mm));
-            worst_a = fmax(worst_a, fabs(a_ours - c->delta_rad));
-            tap_diag("%3d %5.1f %7.3f | %s %9.3f %7.4f | %9.3f %7.4f | %6.3f %7.4f", k + 1, c->y_mm,
-                     phi * 1e3, side ? "R" : "L", y_ours, a_ours, c->ycp_mm, c->delta_rad,
-                     y_ours - c->ycp_mm, a_ours - c->delta_rad);
-        }
+    double worst_table = 0, worst_exact = 0;
+    compare(&t, "table over (ds, dphi)", &wheel, &rail, ref, r_nom, b, &worst_table);
+    if (contact_table_build_track(&one, &wheel, &rail, &trk, r_nom, -0.030, 0.030, 601, 0.0, 1) != RQ_OK ||
+        contact_table_add_roll(&one, &wheel, &rail) != RQ_OK) {
+        ok(0, "one-row table with its gap profiles built");
+        goto done;
     }
-    ok(same_patch, "every case: ours and CONTACT's contact point in one patch (gap above the "
-       "minimum at most %.2f of CONTACT's approach); largest position difference %.3f mm",
-       worst_in, worst_y);
-    ok(angle_ok, "every case: contact angle within 0.015 rad of CONTACT's (largest %.4f rad)",
-       worst_a);
+    compare(&one, "gap-profile search (relative_roll = exact)", &wheel, &rail, ref, r_nom, b, &worst_exact);
     /* Centred (case 1), the issue's example: CONTACT -751.87 mm, 0.0290 rad. */
     struct contact_geometry g0;
     contact_table_lookup(&t, 0.0, 0.0, &g0);
@@ -168,6 +187,7 @@ int main(void)
              -(b - t.offset_m + g0.x_m) * 1e3, g0.angle_rad, ref[0][0].ycp_mm, ref[0][0].delta_rad);
 done:
     contact_table_release(&t);
+    contact_table_release(&one);
     profile_release(&wheel);
     profile_release(&rail);
     return tap_done();
