@@ -47,25 +47,47 @@ static void node_sample(const double w[4], double u, double zr, double sr,
     n->axs = -(3.0 * w[1] * w[2] + w[0] * w[3]);
 }
 
+/* The rail abscissae from x_lo to x_hi: CONTACT_ROLL_FINE_M apart where the canted rail
+ * is steeper than CONTACT_ROLL_STEEP (at either end of a coarse step), else
+ * CONTACT_ROLL_STEP_M; into x (when not NULL); returns how many (0 beyond max). */
+static size_t rail_grid(const struct profile *rail_canted, double x_lo, double x_hi, double *x, size_t max)
+{
+    size_t n = 0;
+    double at = x_lo, s0, s1;
+    for (;;) {
+        if (n >= max)
+            return 0;
+        if (x)
+            x[n] = at;
+        n++;
+        if (at >= x_hi)
+            return n;
+        profile_height(rail_canted, at, &s0);
+        profile_height(rail_canted, fmin(at + CONTACT_ROLL_STEP_M, x_hi), &s1);
+        int steep = fabs(s0) > CONTACT_ROLL_STEEP || fabs(s1) > CONTACT_ROLL_STEEP;
+        double next = at + (steep ? CONTACT_ROLL_FINE_M : CONTACT_ROLL_STEP_M);
+        at = next > x_hi - 0.5 * CONTACT_ROLL_FINE_M ? x_hi : next;
+    }
+}
+
 static int roll_build(struct contact_roll *r, const struct profile *wheel,
                       const struct profile *rail_canted, const struct contact_table *t,
                       double x_lo_m, double x_hi_m)
 {
     memset(r, 0, sizeof *r);
-    size_t nx = (size_t)floor((x_hi_m - x_lo_m) / CONTACT_ROLL_STEP_M) + 1;
-    if (!(x_hi_m > x_lo_m) || nx < 3 || nx > CONTACT_ROLL_MAX_SAMPLES)
-        return error_run("contact gap profile: the rail window %.1f-%.1f mm needs 3 to %d samples "
-                         "of %.2f mm", x_lo_m * 1e3, x_hi_m * 1e3, CONTACT_ROLL_MAX_SAMPLES,
-                         CONTACT_ROLL_STEP_M * 1e3);
-    r->z_rail = malloc(2 * nx * sizeof *r->z_rail);
+    size_t nx = x_hi_m > x_lo_m ? rail_grid(rail_canted, x_lo_m, x_hi_m, NULL, CONTACT_ROLL_MAX_SAMPLES) : 0;
+    if (nx < 3)
+        return error_run("contact gap profile: the rail window %.1f-%.1f mm needs 3 to %d samples",
+                         x_lo_m * 1e3, x_hi_m * 1e3, CONTACT_ROLL_MAX_SAMPLES);
+    r->z_rail = malloc(3 * nx * sizeof *r->z_rail);
     r->node = malloc(nx * t->n_ds * sizeof *r->node);
     if (!r->z_rail || !r->node) {
         contact_roll_release(r);
         return error_run("out of memory for the contact gap profiles (%zu x %zu)", t->n_ds, nx);
     }
     r->slope_rail = r->z_rail + nx;
-    r->x0_m = x_lo_m;
-    r->step_m = CONTACT_ROLL_STEP_M;
+    r->x = r->z_rail + 2 * nx;
+    rail_grid(rail_canted, x_lo_m, x_hi_m, r->x, nx);
     r->nx = nx;
     r->n_ds = t->n_ds;
     r->offset_m = t->offset_m;
@@ -74,12 +96,12 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
     r->ds_min_m = t->ds_min_m;
     r->ds_step_m = t->ds_step_m;
     for (size_t j = 0; j < nx; j++)
-        r->z_rail[j] = profile_height(rail_canted, x_lo_m + (double)j * r->step_m, &r->slope_rail[j]);
+        r->z_rail[j] = profile_height(rail_canted, r->x[j], &r->slope_rail[j]);
     double u_lo = wheel->s_m[0], u_hi = wheel->s_m[wheel->n - 1];
     for (size_t i = 0; i < t->n_ds; i++) {
         double shift = r->offset_m + t->ds_min_m + (double)i * t->ds_step_m;
         for (size_t j = 0; j < nx; j++) {
-            double u = x_lo_m + (double)j * r->step_m - shift, w[4];
+            double u = r->x[j] - shift, w[4];
             struct contact_roll_sample *n = &r->node[i * nx + j];
             if (u < u_lo || u > u_hi) {
                 memset(n, 0, sizeof *n);
@@ -234,7 +256,6 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
 {
     const struct contact_roll *r = a->r;
     struct exact_sample e0, e1;
-    double h = r->step_m;
     memset(sp, 0, sizeof *sp);
     if (!exact_at(a, j, &e0)) {
         sp->G = NAN;
@@ -248,12 +269,13 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
         if (!exact_at(a, k, &e1))
             break;
         const struct exact_sample *lo = dir > 0 ? &e0 : &e1, *hi = dir > 0 ? &e1 : &e0;
-        double t;
+        size_t jl = dir > 0 ? j : k;
+        double t, h = r->x[jl + 1] - r->x[jl];
         if (stationary(lo, hi, h, sense, &t)) {
             cubic_at(lo, hi, h, t, sp);
-            sp->j = dir > 0 ? j : k;
+            sp->j = jl;
             sp->t = t;
-            sp->x = r->x0_m + ((double)sp->j + t) * h;
+            sp->x = r->x[jl] + t * h;
             sp->interior = 1;
             return;
         }
@@ -266,7 +288,7 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
     sp->Gs = e0.Gs;
     sp->Gp = e0.A;
     sp->j = j;
-    sp->x = r->x0_m + (double)j * h;
+    sp->x = r->x[j];
 }
 
 /* The contact point at a minimum of G (contact.h's fields): the angle that of the
@@ -278,7 +300,7 @@ static void point_of(const struct roll_at *a, const struct stat_point *sp, struc
 {
     const struct contact_roll *r = a->r;
     size_t k = sp->j + 1 < r->nx ? sp->j : sp->j - 1;
-    double t = sp->j + 1 < r->nx ? sp->t : 1.0, h = r->step_m, b[4], db[4];
+    double t = sp->j + 1 < r->nx ? sp->t : 1.0, h = r->x[k + 1] - r->x[k], b[4], db[4];
     double d2[4] = {12 * t - 6, 6 * t - 4, 6 - 12 * t, 6 * t - 2};
     profile_hermite_basis(t, b, db);
     const double *z = r->z_rail, *sl = r->slope_rail;
@@ -389,13 +411,13 @@ static void deepest_near(const struct roll_at *a, struct stat_point *sp)
         /* only a bracketed minimum (slope - to +): a cubic with steep end slopes of one
          * sign can dip far below both samples, which no profile does */
         if (have && next && k != sp->j && e0.Gx < 0 && e1.Gx > 0 &&
-            stationary(&e0, &e1, r->step_m, 1, &t)) {
+            stationary(&e0, &e1, r->x[k + 1] - r->x[k], 1, &t)) {
             struct stat_point c = {0};
-            cubic_at(&e0, &e1, r->step_m, t, &c);
+            cubic_at(&e0, &e1, r->x[k + 1] - r->x[k], t, &c);
             if (c.G < sp->G) {
                 c.j = k;
                 c.t = t;
-                c.x = r->x0_m + ((double)k + t) * r->step_m;
+                c.x = r->x[k] + t * (r->x[k + 1] - r->x[k]);
                 c.interior = 1;
                 *sp = c;
             }
@@ -460,7 +482,7 @@ static int exact_valleys(const struct roll_at *a, const double *G, struct stat_p
     if (best == n)
         return 0;
     for (size_t i = 0; i < n; i++)
-        if (i != best && !isnan(v[i].G) && fabs(v[i].x - v[best].x) > 2 * r->step_m &&
+        if (i != best && !isnan(v[i].G) && (v[i].j > v[best].j + 2 || v[best].j > v[i].j + 2) &&
             (next == n || v[i].G < v[next].G))
             next = i;
     *p1 = v[best];

@@ -27,12 +27,18 @@
 
 #include "contact.h"
 
-/* Lateral sample step of the gap profiles (m): the cubic Hermite with exact slopes
- * errs by step^4 |G''''| / 384, and over x the steep gauge corner's curvature grows by
- * (1 + z'^2)^(3/2) (25 times at the flank's 70 degrees): at 0.5 mm the flank valley lay
- * 2.4 um too deep and the closest gap jumped by that much where it took over from the
- * root; at 0.1 mm the search is within 1.5 um of the exact geometry up to 3 mrad. */
-#define CONTACT_ROLL_STEP_M 0.1e-3
+/* Lateral sample steps of the gap profiles (m): the cubic Hermite with exact slopes
+ * errs by step^4 |G''''| / 384, and over x a profile's curvature grows by (1 + z'^2)^(3/2)
+ * (25 times on the flank's 70 degrees). A valley of the gap lies where the wheel's slope
+ * is the rail's, so the rail's slope says where the samples must be close: every
+ * CONTACT_ROLL_STEP_M where the canted rail is flatter than CONTACT_ROLL_STEEP (the crown),
+ * every CONTACT_ROLL_FINE_M elsewhere (the shoulders, the gauge corner and face). At 0.5 mm
+ * throughout, the flank valley lay 2.4 um too deep and the closest gap jumped by that much
+ * where it took over from the root; so refined, the search is within 1.5 um of the exact
+ * geometry up to 3 mrad. */
+#define CONTACT_ROLL_STEP_M 0.5e-3
+#define CONTACT_ROLL_FINE_M 0.1e-3
+#define CONTACT_ROLL_STEEP 0.1
 /* The passage of the main point from one valley of the gap to another (contact_roll.c,
  * choose) is spread over CONTACT_MERGE_DS_M of lateral shift: chosen, the 0.1 mm cell
  * of the contact tables that smoothed it before (a crown-to-shoulder exchange on
@@ -56,7 +62,7 @@ struct contact_roll_sample {
 };
 
 struct contact_roll {
-    double x0_m, step_m;       /* rail abscissae x_j = x0 + j step (pair frame) */
+    double *x;                 /* rail abscissae x_j (pair frame), nx of them */
     size_t nx, n_ds;
     double *z_rail, *slope_rail;         /* per sample */
     struct contact_roll_sample *node;    /* [i * nx + j]; g = NAN: no wheel over x_j */

@@ -686,8 +686,9 @@ static void test_roll_search(void)
         goto done;
     }
     int rc = contact_table_add_roll(&search, &wheel, &rail);
-    ok(rc == RQ_OK && search.roll, "gap profiles of the one-row table built (%zu samples of %.1f mm "
-       "per node)", search.roll ? search.roll->nx : 0, CONTACT_ROLL_STEP_M * 1e3);
+    ok(rc == RQ_OK && search.roll, "gap profiles of the one-row table built (%zu samples per node, "
+       "%.1f mm apart on the crown, %.1f mm elsewhere)", search.roll ? search.roll->nx : 0,
+       CONTACT_ROLL_STEP_M * 1e3, CONTACT_ROLL_FINE_M * 1e3);
     if (rc != RQ_OK)
         goto done;
     double ds_f = 0, ds_s = 0, e_first = worst_roll_error(&first, &wheel, &rail, 3e-3, &ds_f);
