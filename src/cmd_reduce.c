@@ -428,6 +428,8 @@ int cmd_reduce(int argc, char **argv)
         goto done;
     }
     reduce_sort(&set);
+    if ((rc = reduce_check_unique(&set, paths.jobs)) < 0)
+        goto done;
     threshold_other_bases(&lim, &lim_bases);
     rc = threshold_compute(&thr, &set, &lim);
     if (rc == RQ_OK)

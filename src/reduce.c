@@ -346,6 +346,32 @@ void reduce_sort(struct reduce_set *s)
         qsort(s->rows, s->count, sizeof *s->rows, row_qsort_cmp);
 }
 
+/* Everything that names a job but its ID: two results equal in all of it are one job
+ * planned twice from inputs that changed (a params or record file edited between two
+ * plans gives the same job new ID). */
+static int same_job(const struct reduce_row *a, const struct reduce_row *b)
+{
+    return !strcmp(a->p.record, b->p.record) && !strcmp(a->p.state, b->p.state) &&
+           !num_cmp(a->p.speed_kmh, b->p.speed_kmh) && !num_cmp(a->p.pga_g, b->p.pga_g) &&
+           !num_cmp(a->p.duration_s, b->p.duration_s) && !strcmp(a->p.model, b->p.model) &&
+           !strcmp(a->params, b->params) && !strcmp(a->options, b->options) &&
+           !strcmp(a->seed, b->seed);
+}
+
+int reduce_check_unique(const struct reduce_set *s, const char *jobs_dir)
+{
+    for (size_t i = 1; i < s->count; i++) {
+        const struct reduce_row *a = &s->rows[i - 1], *b = &s->rows[i];
+        if (same_job(a, b))
+            return error_input(jobs_dir, 0, "results %s and %s are the same job (%s, %s, %g g%s%s) "
+                               "planned from inputs that changed between two plans: 'railquake plan "
+                               "--prune' moves the older one to stale/",
+                               a->p.job_id, b->p.job_id, a->p.record, a->params[0] ? a->params : "default params",
+                               a->p.pga_g, a->options[0] ? ", " : "", a->options);
+    }
+    return RQ_OK;
+}
+
 int reduce_set_cmp(const struct reduce_row *a, const struct reduce_row *b)
 {
     int c = strcmp(a->p.model, b->p.model);

@@ -46,6 +46,11 @@ int reduce_collect(struct reduce_set *s, const char *jobs_dir, const char *queue
 int reduce_add(struct reduce_set *s, const struct reduce_row *row);
 /* Sort by record, state, speed, PGA, model, params, seed, job_id. */
 void reduce_sort(struct reduce_set *s);
+/* After reduce_sort: bad input (naming jobs_dir and both IDs) when two results are one
+ * job planned twice (same record, state, speed, PGA, duration, model, params, options
+ * and seed, two IDs): the inputs changed between the plans, and the two would be mixed
+ * in one curve. */
+int reduce_check_unique(const struct reduce_set *s, const char *jobs_dir);
 int reduce_row_cmp(const struct reduce_row *a, const struct reduce_row *b);
 /* Same curve: same record, model, params and options. */
 int reduce_same_curve(const struct reduce_row *a, const struct reduce_row *b);

@@ -1,0 +1,33 @@
+#!/bin/sh
+# A campaign planned again after one of its inputs changed (here the params file: a
+# heavier car body) gives its jobs new IDs; the old results stay in results/NAME/jobs
+# until 'plan --prune' moves their jobs to stale/. Reduce must not mix the two in one
+# curve: it refuses (exit 2, naming both IDs and the way out) until they are pruned,
+# then reduces the new results alone.
+. tests/lib.sh
+cd "$RQ_TMP" || exit 1
+mkdir jobs tmp models
+export TMPDIR="$RQ_TMP/tmp"
+cp "$RQ_TOP/models/crh-2d.params" models/crh-2d.params
+cp -r "$RQ_TOP/models/profiles" models/profiles
+cat >jobs/s.campaign <<'EOF2'
+name = s
+model = 2d
+params = models/crh-2d.params
+records = sine:3:1
+pga_g = 0.02, 0.04
+states = C
+EOF2
+rq plan jobs/s.campaign >/dev/null && rq run s --quiet >/dev/null 2>&1
+check "first plan: 2 results" [ "$(ls results/s/jobs | wc -l)" -eq 2 ]
+sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15500/' "$RQ_TOP/models/crh-2d.params" >models/crh-2d.params
+rq plan jobs/s.campaign >/dev/null 2>&1 && rq run s --quiet >/dev/null 2>&1
+check "planned again after the params changed: 4 results" [ "$(ls results/s/jobs | wc -l)" -eq 4 ]
+rq reduce s >reduce.out 2>reduce.err
+check "reduce refuses the mixture (exit 2)" [ $? -eq 2 ]
+check "... naming both jobs and 'plan --prune'" grep -q "results j[0-9a-f]* and j[0-9a-f]* are the same job.*plan --prune" reduce.err
+rq plan --prune jobs/s.campaign >/dev/null 2>&1
+rq reduce s >reduce.out 2>reduce.err
+check "after plan --prune: reduce exits 0" [ $? -eq 0 ]
+check "... with the new results alone (header + 2 rows)" [ "$(wc -l <results/s/peaks.csv)" -eq 3 ]
+done_testing
