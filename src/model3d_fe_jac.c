@@ -19,10 +19,13 @@ static int is_section(int i)
 }
 
 int model3d_fe_jac_init(struct model3d_fe_jac *J, const struct model3d *m, const int *col_ptr,
-                        const int *row_idx, int nnz, const double *typical)
+                        const int *row_idx, int nnz, const double *typical, double lead_m)
 {
-    (void)m;
     memset(J, 0, sizeof *J);
+    if (!(lead_m >= 0 && lead_m < m->fe.le_m))
+        return error_run("3D model on the FE track: the Jacobian's lead %g m is not within an "
+                         "element (%g m)", lead_m, m->fe.le_m);
+    J->lead_m = lead_m;
     J->col_ptr = col_ptr;
     J->row_idx = row_idx;
     J->nnz = nnz;
@@ -131,7 +134,7 @@ static int wheel_blocks(const struct model3d_fe_jac *J, const struct model3d *m,
 {
     const struct track_fe *tr = &m->fe;
     int n = tr->n_dof, o = MODEL3D_NY, miss = 0, dof[3][4], cnt[3];
-    double wt[3][4], x = model3d_fe_xi(m, w / 2, t);
+    double wt[3][4], x = model3d_fe_xi(m, w / 2, t) + J->lead_m;
     const double *jb = J->jb;
     for (int c = 0; c < 3; c++)
         cnt[c] = track_fe_weights(tr, w % 2, x, c, dof[c], wt[c]);

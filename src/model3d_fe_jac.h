@@ -22,11 +22,16 @@ struct model3d_fe_jac {
     int vcolour[MODEL3D_NY], n_vcolours;
     double vtypical[MODEL3D_NY];
     double *jb;                            /* the vehicle's Jacobian, dense [row][col] */
+    /* the coupling's shape-function weights are taken this far ahead of each wheel (m,
+     * less than an element: the pattern holds the element after the range): a Jacobian
+     * used over the next stretch of travel is then accurate about its middle */
+    double lead_m;
     long vehicle_evals;
 };
 
+/* lead_m: see struct model3d_fe_jac (0 at rest); >= an element is refused (RQ_ERR_RUN). */
 int model3d_fe_jac_init(struct model3d_fe_jac *J, const struct model3d *m, const int *col_ptr,
-                        const int *row_idx, int nnz, const double *typical);
+                        const int *row_idx, int nnz, const double *typical, double lead_m);
 void model3d_fe_jac_release(struct model3d_fe_jac *J);
 /* values[nnz] at (t, y). Returns RQ_ERR_RUN if an entry falls outside the pattern. */
 int model3d_fe_jac_eval(struct model3d_fe_jac *J, const struct model3d *m, double t,

@@ -276,9 +276,12 @@ static int sample3d(double t, const double *y, void *user)
  * rail between two nodes, so a Jacobian older than about half an element's travel made
  * the Newton iteration fail every few steps (300 km/h, 0.3 s: 73 failures in 2,291
  * steps at half an element, 1 in 1,908 at a quarter; at CVODE's step counts alone, 226 in
- * 4,769 steps over 0.5 s): the Jacobian is refreshed every
- * JAC_AGE_ELEMENTS elements of travel (integrator.h's jac_max_age_s). */
-#define JAC_AGE_ELEMENTS 0.25
+ * 4,769 steps over 0.5 s): the Jacobian is refreshed every JAC_AGE_ELEMENTS elements of
+ * travel (integrator.h's jac_max_age_s), its coupling taken half that ahead of each wheel
+ * (model3d_fe_jac.h's lead_m), the middle of the stretch it serves: at 300 km/h over 1 s
+ * 652 Jacobians and 10.6 s CPU, against 1,117 and 12.6 s refreshed every quarter element
+ * at the wheel's place (every element with the lead: 13.4 s, more steps). */
+#define JAC_AGE_ELEMENTS 0.5
 #define RAIL_ATOL_FACTOR 10.0
 #define SPIN_ATOL_FACTOR 10.0
 
@@ -425,7 +428,8 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         if ((rc = model3d_fe_pattern(m, &col_ptr, &row_idx, &nnz)) < 0)
             goto done;
         model3d_fe_scales(m, k->atol, RAIL_ATOL_FACTOR, atol, typical);
-        if ((rc = model3d_fe_jac_init(&r->jac, m, col_ptr, row_idx, nnz, typical)) < 0)
+        double lead = m->speed_m_s > 0 ? 0.5 * JAC_AGE_ELEMENTS * m->fe.le_m : 0.0;
+        if ((rc = model3d_fe_jac_init(&r->jac, m, col_ptr, row_idx, nnz, typical, lead)) < 0)
             goto done;
         /* dq/dt = v, vehicle and track: the linear systems reduced by these rows
          * (linsol_reduced.h; the held rail sections' rows are identity rows there) */
