@@ -19,6 +19,9 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out);
  * scaled to pga_g, its PGA and intensity measures into out. */
 int solver_keys_switch(struct kvfile *kv, const char *key, int *out);
 int solver_keys_positive(struct kvfile *kv, const char *key, double *out);
+/* The optional max_order key (CVODE's BDF order limit): 1 ... 5, else bad input naming
+ * FILE:LINE; *out is left as it is when the key is absent. */
+int solver_keys_max_order(struct kvfile *kv, long *out);
 int solver_keys_motion(struct job *job, struct record *rec, struct peaks *out);
 /* The optional vertical component of a job, with its horizontal rec already loaded and
  * scaled: 'vertical = RECORD' ('none': no vertical; a manifest or file, cut as the

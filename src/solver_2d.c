@@ -258,11 +258,8 @@ static int read_keys(struct job *job, struct keys2d *k)
         return rc;
     if (k->tail_s < 0)
         return error_input(kv->path, kvfile_find(kv, "tail_s")->line, "tail_s must be >= 0");
-    if ((rc = kvfile_get_long(kv, "max_order", &k->max_order, 0)) < 0)
+    if ((rc = solver_keys_max_order(kv, &k->max_order)) < 0)
         return rc;
-    if (k->max_order < 1 || k->max_order > 5)
-        return error_input(kv->path, kvfile_find(kv, "max_order")->line,
-                           "max_order = %ld: expected 1 ... 5", k->max_order);
     if ((rc = kvfile_get_string(kv, "slab", &k->opt.slab, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "tread", &k->opt.pair.tread, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "relative_roll", &k->opt.pair.relative_roll, 0)) < 0 ||

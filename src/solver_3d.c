@@ -25,6 +25,8 @@
  *   bump_stop            rubber | steel | none (default: the params file)
  *   wheel_profile, rail_profile, tread, relative_roll  as solver_2d.c
  *   events               on (default) | off: CVODE restarts at contact and stop events
+ *   max_order            CVODE's BDF order limit 1 ... 5 (default 2 on the rigid and lumped
+ *                        tracks, MAX_ORDER_DEFAULT; CVODE's 5 on the FE track)
  *   initial_lateral_m    initial lateral offset of every wheelset (stability checks)
  *   vertical             a vertical record (manifest or file), scaled as the horizontal
  *                        one; or vertical_ratio, the vertical as R times the horizontal
@@ -83,6 +85,7 @@ struct keys3d {
     double rtol, atol, dt_s, sample_dt_s, history_dt_s, irr_scale, irr_ramp_m, track_length_m;
     double initial_lateral_m, irr_peak_mm;
     int irregularity, earthquake, events;
+    long max_order;     /* 0: the track's default (MAX_ORDER_DEFAULT, or CVODE's 5 on fe) */
     struct model3d_options opt;
 };
 
@@ -270,6 +273,14 @@ static int sample3d(double t, const double *y, void *user)
  * / Pbar at rest under El Centro 0.05 g 8.7 % off the converged value (0.0606 against
  * 0.0558 at atol 1e-9), 1e-8 m 0.6 % (0.0561). */
 #define ATOL_DEFAULT_M 1e-8
+/* BDF order limit on the rigid and lumped tracks: 2, A-stable (integrator.h). At order 5
+ * the rigid track's lightly damped contact modes ring: a 0.02 Hz sine of 0.05 g at rest
+ * gave dP/P 0.1368 against 0.1239 at order 2 (the hand value; the lumped track gives 0.1239
+ * at both), with 28,342 steps against 15,004. On the lumped track order 2 changes the
+ * indices by 0.1-0.5 % (El Centro 0.1 g at rest; State A at 300 km/h, 27 s: max Q/P 0.7024
+ * -> 0.7030, the 0.05 s value 0.2190 -> 0.2187) and takes half the steps (345k -> 170k, CPU
+ * 19.7 -> 11.7 s). The FE track keeps CVODE's 5 (not yet measured at order 2). */
+#define MAX_ORDER_DEFAULT 2
 #define RAIL_ATOL_FACTOR 10.0
 #define SPIN_ATOL_FACTOR 10.0
 
@@ -301,7 +312,8 @@ static int read_keys(struct job *job, struct keys3d *k)
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))
         return error_input(kv->path, kvfile_find(kv, "integrator")->line,
                            "integrator '%s': expected cvode or zhai", k->integrator);
-    if ((rc = solver_keys_positive(kv, "rtol", &k->rtol)) < 0 ||
+    if ((rc = solver_keys_max_order(kv, &k->max_order)) < 0 ||
+        (rc = solver_keys_positive(kv, "rtol", &k->rtol)) < 0 ||
         (rc = solver_keys_positive(kv, "atol", &k->atol)) < 0 ||
         (rc = solver_keys_positive(kv, "dt_s", &k->dt_s)) < 0 ||
         (rc = solver_keys_positive(kv, "sample_dt_s", &k->sample_dt_s)) < 0 ||
@@ -447,7 +459,9 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
     /* the FE window shifts by a slab each slab length run (none at rest) */
     struct integrator_options o = {
         .t0 = 0, .t_end = t_end, .rtol = k->rtol, .dt_s = k->dt_s, .sample_dt_s = k->sample_dt_s,
-        .max_step_s = solver_keys_max_step(m->ground), .sample = sample3d, .sample_user = r,
+        .max_step_s = solver_keys_max_step(m->ground),
+        .max_order = k->max_order ? (int)k->max_order : fe ? 0 : MAX_ORDER_DEFAULT,
+        .sample = sample3d, .sample_user = r,
         .reinit_at_roots = k->events, .remap = fe && m->speed_m_s > 0 ? remap3d : NULL,
         .remap_dt_s = fe && m->speed_m_s > 0 ? m->fe.slab_length_m / m->speed_m_s : 0,
     };

@@ -24,6 +24,17 @@ int solver_keys_switch(struct kvfile *kv, const char *key, int *out)
     return RQ_OK;
 }
 
+int solver_keys_max_order(struct kvfile *kv, long *out)
+{
+    int rc = kvfile_get_long(kv, "max_order", out, 0);
+    if (rc < 0)
+        return rc;
+    if (rc == 0 && (*out < 1 || *out > 5))
+        return error_input(kv->path, kvfile_find(kv, "max_order")->line,
+                           "max_order = %ld: expected 1 ... 5", *out);
+    return RQ_OK;
+}
+
 int solver_keys_positive(struct kvfile *kv, const char *key, double *out)
 {
     int rc = kvfile_get_double(kv, key, out, 0);

@@ -10,6 +10,7 @@
  * ordering by measured fill (AMD), the 2D model at BDF order 2 and atol 5e-8 m, the 3D
  * model's atol 3e-8 m and ten times it on the rails; 5: the 3D wheelsets' spin rates ten
  * times their tolerance; 6: the 3D contact in the rolled rail's frame with the relative
- * roll (as the 2D one), the 3D vehicle's atol back to 1e-8 m */
-#define RQ_SOLVER_VERSION "solver-6"
+ * roll (as the 2D one), the 3D vehicle's atol back to 1e-8 m; 7: the 3D model at BDF
+ * order 2 on the rigid and lumped tracks */
+#define RQ_SOLVER_VERSION "solver-7"
 #endif

@@ -45,4 +45,16 @@ rq solve model=3d state=C speed_kmh=0 record=sine:5:2 pga_g=0.1 duration_s=0.5 i
 check "a blown-up Zhai run exits 1" test $? -eq 1
 check "... saying it diverged" grep -q "diverged" "$RQ_TMP/err"
 check "... and writes no derailed row" sh -c "! grep -q derailed '$RQ_TMP/z.csv'"
+# BDF order (max_order): at order 5 the rigid track's lightly damped contact modes ring,
+# and a quasi-static base motion (one cycle at 0.02 Hz, 0.05 g) gave dP/P 0.1368 against
+# the lumped track's 0.1239 (the rails' flexibility moves it by 0.04 %); order 2, the
+# default on both tracks, gives 0.1239 on both. A limit outside 1 ... 5 is bad input.
+rq solve model=3d state=C track=rigid record=sine:1:0.02 pga_g=0.05 >"$RQ_TMP/rigid.csv" 2>"$RQ_TMP/err"
+rq solve model=3d state=C track=lumped record=sine:1:0.02 pga_g=0.05 >"$RQ_TMP/lumped.csv" 2>>"$RQ_TMP/err"
+ur=$(col max_unloading "$RQ_TMP/rigid.csv") ul=$(col max_unloading "$RQ_TMP/lumped.csv")
+check "quasi-static: dP/P on the rigid track is the lumped track's within 0.5 % ($ur, $ul)" \
+    awk -v a="$ur" -v b="$ul" 'BEGIN { d = a - b; exit !(b + 0 > 0.1 && d < 0.005 * b && -d < 0.005 * b) }'
+rq solve model=3d state=C record=sine:1:1 pga_g=0.05 max_order=6 >/dev/null 2>"$RQ_TMP/err"
+check "max_order=6 is bad input (exit 2)" test $? -eq 2
+check "... and the message names the key" grep -q "max_order = 6" "$RQ_TMP/err"
 done_testing

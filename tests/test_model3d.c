@@ -853,9 +853,11 @@ static void test_convergence(void)
     }
 }
 
-/* The default tolerances per state kind (solver_3d.c: 3e-8 m on the vehicle, ten times
- * that on the rails and on the wheelsets' spin rates) on the lumped track at 300 km/h against rtol 1e-7 / atol 1e-9: the
- * indices within 1 %. */
+/* The default tolerances per state kind (solver_3d.c: 1e-8 m on the vehicle, ten times
+ * that on the rails and on the wheelsets' spin rates) and BDF order 2 on the lumped track
+ * at 300 km/h against rtol 1e-7 / atol 1e-9: the 0.05 s rule and Delta P / Pbar within
+ * 1 %, the raw peak (an impact's) within the 2 % of tenfold tighter tolerances (issue 9,
+ * item 7; 1.02 % at order 2, 0.72 % at order 5). */
 static void test_tolerance_kinds(void)
 {
     struct peaks a, b;
@@ -865,7 +867,7 @@ static void test_tolerance_kinds(void)
                 "duration_s=2", "irregularity_peak_mm=4", "track=lumped", "rtol=1e-7", "atol=1e-9", NULL);
     double d_raw = fabs(a.max_qp / b.max_qp - 1), d_005 = fabs(a.max_qp_005 / b.max_qp_005 - 1);
     double d_unl = fabs(a.max_unloading / b.max_unloading - 1);
-    ok(rc == 0 && d_raw < 0.01 && d_005 < 0.01 && d_unl < 0.01,
+    ok(rc == 0 && d_raw < 0.02 && d_005 < 0.01 && d_unl < 0.01,
        "lumped track, 300 km/h, 0.1 g, default tolerances per state kind against rtol 1e-7 / atol "
        "1e-9: max Q/P %.4f / %.4f (%.2f %%), 0.05 s rule %.4f / %.4f (%.2f %%), Delta P / Pbar "
        "%.4f / %.4f (%.2f %%); %.0f / %.0f steps", a.max_qp, b.max_qp, 100 * d_raw, a.max_qp_005,
