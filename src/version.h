@@ -11,6 +11,8 @@
  * model's atol 3e-8 m and ten times it on the rails; 5: the 3D wheelsets' spin rates ten
  * times their tolerance; 6: the 3D contact in the rolled rail's frame with the relative
  * roll (as the 2D one), the 3D vehicle's atol back to 1e-8 m; 7: the 3D model at BDF
- * order 2 on the rigid and lumped tracks */
+ * order 2 on the rigid and lumped tracks, and on the FE track the rails' roll at the
+ * vehicle's tolerance, the linear systems reduced by their kinematic rows and the
+ * Jacobian refreshed every half element of travel (landed just before 7) */
 #define RQ_SOLVER_VERSION "solver-7"
 #endif
