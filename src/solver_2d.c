@@ -3,7 +3,8 @@
  * Job keys read here (besides the common ones of job.h):
  *   params        parameter file (default models/crh-2d.params)
  *   integrator    cvode (default) | zhai
- *   rtol, atol    CVODE tolerances (default 1e-6, 5e-8 m for displacements)
+ *   rtol, atol    CVODE tolerances (default 1e-6, 5e-8 m for displacements; 1e-7, 5e-9 m
+ *                 with relative_roll = exact)
  *   max_order     CVODE's BDF order limit 1 ... 5 (default 2: A-stable; integrator.h)
  *   dt_s          Zhai's fixed step (default 1e-5 s)
  *   sample_dt_s   interval of the index samples (default 5e-4 s)
@@ -230,11 +231,19 @@ static int sample2d(double t, const double *y, void *user)
  * Delta P / Pbar stay within 0.6 %; at 1e-7 m Delta P / Pbar of El Centro 0.05 g was 1.1 %
  * off. */
 #define ATOL_DEFAULT_M 5e-8
+/* Tolerances under relative_roll = exact (contact_roll.h), unless the job gives its own:
+ * the closest point's passages between valleys are sharper than the first order's (over
+ * microns of lateral shift), and at the defaults above a flange contact could leave a raw
+ * max Q/P spike: rig-2d, El Centro 0.06 g, 0.375 against 0.1257 at rtol 1e-7 / atol 5e-9
+ * and 0.1257 at 1e-8 / 1e-9 (Chi-Chi 0.07 g: 0.361, 0.1224, 0.1229). */
+#define EXACT_ROLL_RTOL 1e-7
+#define EXACT_ROLL_ATOL_M 5e-9
 
 struct keys2d {
     const char *integrator;
     double rtol, atol, dt_s, sample_dt_s, history_dt_s, tail_s;
     long max_order;
+    int tolerances_given;       /* the job sets rtol or atol */
     struct model2d_options opt;
 };
 
@@ -250,6 +259,7 @@ static int read_keys(struct job *job, struct keys2d *k)
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))
         return error_input(kv->path, kvfile_find(kv, "integrator")->line,
                            "integrator '%s': expected cvode or zhai", k->integrator);
+    k->tolerances_given = kvfile_find(kv, "rtol") || kvfile_find(kv, "atol");
     if ((rc = solver_keys_positive(kv, "rtol", &k->rtol)) < 0 || (rc = solver_keys_positive(kv, "atol", &k->atol)) < 0 ||
         (rc = solver_keys_positive(kv, "dt_s", &k->dt_s)) < 0 ||
         (rc = solver_keys_positive(kv, "sample_dt_s", &k->sample_dt_s)) < 0 ||
@@ -293,15 +303,16 @@ static int integrate(struct run2d *r, const struct keys2d *k, double t_end, doub
     static int col_ptr[MODEL2D_MAX_STATE + 1], row_idx[MODEL2D_MAX_STATE * MODEL2D_MAX_STATE];
     double atol[MODEL2D_MAX_STATE], typical[MODEL2D_MAX_STATE];
     int nnz;
+    int exact = m->table.roll && !k->tolerances_given;
     model2d_pattern(m, col_ptr, row_idx, &nnz);
-    model2d_scales(m, k->atol, atol, typical);
+    model2d_scales(m, exact ? EXACT_ROLL_ATOL_M : k->atol, atol, typical);
     struct integrator_system sys = {
         .n = m->ny, .n_q = m->nq, .rhs = rhs2d, .n_roots = MODEL2D_EVENTS, .roots = roots2d,
         .col_ptr = col_ptr, .row_idx = row_idx, .nnz = nnz, .atol = atol, .typical = typical,
         .user = m,
     };
     struct integrator_options o = {
-        .t0 = 0, .t_end = t_end, .rtol = k->rtol, .dt_s = k->dt_s, .sample_dt_s = k->sample_dt_s,
+        .t0 = 0, .t_end = t_end, .rtol = exact ? EXACT_ROLL_RTOL : k->rtol, .dt_s = k->dt_s, .sample_dt_s = k->sample_dt_s,
         .max_step_s = solver_keys_max_step(m->ground), .max_order = (int)k->max_order,
         .sample = sample2d, .sample_user = r,
     };

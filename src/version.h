@@ -11,6 +11,6 @@
  * model's atol 3e-8 m and ten times it on the rails; 5: the 3D wheelsets' spin rates ten
  * times their tolerance; 6: the 3D contact in the rolled rail's frame with the relative
  * roll (as the 2D one), the 3D vehicle's atol back to 1e-8 m; 7: the 3D model at BDF
- * order 2 on the rigid and lumped tracks */
+ * order 2 on the rigid and lumped tracks; the 2D tolerances under relative_roll = exact */
 #define RQ_SOLVER_VERSION "solver-7"
 #endif

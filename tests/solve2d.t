@@ -67,4 +67,11 @@ rq solve model=2d record=records/elcentro-1940-ns.rec pga_g=0.155 relative_roll=
 fo=$(col max_qp_005 "$RQ_TMP/fo.csv") ex=$(col max_qp_005 "$RQ_TMP/ex.csv")
 check "El Centro 0.155 g: relative_roll=exact raises the 0.05 s Q/P by over 8 % ($fo -> $ex)" \
     awk -v a="$fo" -v b="$ex" 'BEGIN { exit !(a + 0 > 0.1 && b + 0 > 1.08 * a) }'
+# exact's passages between valleys are sharp: at the first order's tolerances the rig's
+# flange contact left a raw spike (El Centro 0.06 g: max Q/P 0.375 against 0.126 at rtol
+# 1e-7 / atol 5e-9, its defaults under exact)
+rq solve model=2d params=models/rig-2d.params record=records/elcentro-1940-ns.rec pga_g=0.06 relative_roll=exact >"$RQ_TMP/rig.csv" 2>"$RQ_TMP/err"
+rig=$(col max_qp "$RQ_TMP/rig.csv")
+check "rig-2d, El Centro 0.06 g, relative_roll=exact: no spike at the default tolerances (max Q/P $rig)" \
+    awk -v v="$rig" 'BEGIN { exit !(v + 0 > 0.1 && v + 0 < 0.15) }'
 done_testing
