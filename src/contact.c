@@ -57,6 +57,16 @@ double contact_hertz_force(double delta_m, double G, double *stiffness)
     return r * r * r;
 }
 
+double contact_point_delta(const struct contact_point *c, double gap_ref_m, double dz_m,
+                           double *gap, double dd[3])
+{
+    *gap = c->gap0_m - gap_ref_m + dz_m;
+    dd[0] = -c->dgap0_dds * c->cos_angle - *gap * c->dcos_dds;
+    dd[1] = -c->cos_angle;
+    dd[2] = -c->dgap0_ddphi * c->cos_angle - *gap * c->dcos_ddphi;
+    return -*gap * c->cos_angle;
+}
+
 /* ---- elasto-plastic friction ------------------------------------------------------
  *
  * P. Dupont, V. Hayward, B. Armstrong, F. Altpeter, "Single state elastoplastic

@@ -254,6 +254,12 @@ int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choi
                          struct contact_pair_choice *out);
 /* N = (delta / G)^{3/2} for delta > 0, else 0; dN/ddelta in *stiffness (may be NULL). */
 double contact_hertz_force(double delta_m, double G, double *stiffness);
+/* Penetration of a contact point c of the geometry with the wheel dz above its reference
+ * (gap_ref the tread's gap0 at ds = 0: no penetration at q = 0): delta = -(gap0 - gap_ref
+ * + dz) C(ds, dphi), C the table's C1 cosine; *gap the vertical gap; dd[3] the
+ * derivatives of delta in (ds, dz, dphi). One routine for the 2D and 3D models. */
+double contact_point_delta(const struct contact_point *c, double gap_ref_m, double dz_m,
+                           double *gap, double dd[3]);
 
 /* Elasto-plastic penalty friction (one bristle state per contact):
  * T = k_t * z + c_t * dz/dt, |T| <= mu N; dz/dt = v while sticking, and the bristle

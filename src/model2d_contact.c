@@ -87,17 +87,6 @@ static const struct contact_point *zone_point(const struct contact_geometry *g, 
     return zone == MODEL2D_TREAD ? &g->tread : &g->flange;
 }
 
-/* Penetration of one zone, delta = -(gap0 - gap_ref + dz) C(ds, dphi), C the table's
- * C1 cosine; *gap the vertical gap; dd[3] its derivatives in (ds, dz, dphi). */
-static double zone_delta(const struct model2d *m, const struct contact_point *c, double dz,
-                         double *gap, double dd[3])
-{
-    *gap = c->gap0_m - m->gap_ref_m + dz;
-    dd[0] = -c->dgap0_dds * c->cos_angle - *gap * c->dcos_dds;
-    dd[1] = -c->cos_angle;
-    dd[2] = -c->dgap0_ddphi * c->cos_angle - *gap * c->dcos_ddphi;
-    return -*gap * c->cos_angle;
-}
 
 /* Table range: +-30 mm of relative lateral motion about the centred position (the
  * flangeway clearance is 6.6 mm; a touching wheel meets the derailment criterion of
@@ -215,7 +204,7 @@ static void zone_deltas(const struct model2d *m, const struct contact_geometry *
         double gap, dd[3];
         if (point_exists(c)) {
             int z = point_zone(m, c);
-            out[z] = fmax(out[z], zone_delta(m, c, dz, &gap, dd));
+            out[z] = fmax(out[z], contact_point_delta(c, m->gap_ref_m, dz, &gap, dd));
         }
     }
 }
@@ -228,7 +217,7 @@ static double wheel_energy(const struct model2d *m, const struct contact_geometr
     double e = 0;
     for (int zone = 0; zone < MODEL2D_ZONES; zone++) {
         double gap, dd[3];
-        double delta = zone_delta(m, zone_point(g, zone), dz, &gap, dd);
+        double delta = contact_point_delta(zone_point(g, zone), m->gap_ref_m, dz, &gap, dd);
         if (delta > 0)   /* integral of (delta/G)^{3/2} */
             e += m->n_w * 0.4 * pow(delta, 2.5) / pow(m->hertz_G, 1.5);
         if (m->friction)
@@ -273,7 +262,7 @@ int model2d_contact_force(const struct model2d *m, int w, const struct model2d_p
             continue;
         struct point_load *p = &pl[np++];
         double dd[3];
-        p->delta = zone_delta(m, c, k.dz, &p->gap, dd);
+        p->delta = contact_point_delta(c, m->gap_ref_m, k.dz, &p->gap, dd);
         p->n = m->n_w * contact_hertz_force(p->delta, m->hertz_G, NULL);
         p->zone = point_zone(m, c);
         p->angle = c->angle_rad;

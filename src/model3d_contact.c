@@ -148,17 +148,6 @@ static int point_exists(const struct contact_point *c)
     return c->gap0_m < 0.5 * CONTACT_NO_POINT_GAP_M;
 }
 
-/* Penetration of a point, delta = -(gap0 - gap_ref + dz) C(ds, dphi), C the table's C1
- * cosine; *gap the vertical gap; dd[3] its derivatives in (ds, dz, dphi). */
-static double point_delta(const struct model3d *m, const struct contact_point *c, double dz,
-                          double *gap, double dd[3])
-{
-    *gap = c->gap0_m - m->gap_ref_m + dz;
-    dd[0] = -c->dgap0_dds * c->cos_angle - *gap * c->dcos_dds;
-    dd[1] = -c->cos_angle;
-    dd[2] = -c->dgap0_ddphi * c->cos_angle - *gap * c->dcos_ddphi;
-    return -*gap * c->cos_angle;
-}
 
 void model3d_contact_events(const struct model3d *m, double t, int wheel, const double *q,
                             const double *v, double g[MODEL3D_ZONES])
@@ -168,8 +157,10 @@ void model3d_contact_events(const struct model3d *m, double t, int wheel, const 
     double gap, dd[3];
     wheel_kinematics(m, t, wheel, q, v, &k);
     contact_table_lookup(&m->table, k.ds, k.dphi, &geo);
-    g[0] = point_exists(&geo.tread) ? point_delta(m, &geo.tread, k.dz, &gap, dd) : -1.0;
-    g[1] = point_exists(&geo.flange) ? point_delta(m, &geo.flange, k.dz, &gap, dd) : -1.0;
+    g[0] = point_exists(&geo.tread) ? contact_point_delta(&geo.tread, m->gap_ref_m, k.dz, &gap, dd)
+                                    : -1.0;
+    g[1] = point_exists(&geo.flange) ? contact_point_delta(&geo.flange, m->gap_ref_m, k.dz, &gap, dd)
+                                     : -1.0;
 }
 
 /* Contact forces of the wheel, per point (tread and flange labels of the table, each
@@ -201,7 +192,7 @@ int model3d_contact_force(const struct model3d *m, double t, int wheel, const do
         const double *zb = z + 2 * zone;
         double gap = CONTACT_NO_POINT_GAP_M, dd[3] = {0, 0, 0}, delta = -1.0, n = 0;
         if (point_exists(c)) {
-            delta = point_delta(m, c, k.dz, &gap, dd);
+            delta = contact_point_delta(c, m->gap_ref_m, k.dz, &gap, dd);
             double rate_n = dd[0] * k.dsdt + dd[1] * k.dzdt + dd[2] * k.dphidt;
             n = contact_hertz_force(delta, m->hertz_G, NULL) *
                 fmax(0.0, 1.0 + m->contact_damping_s_per_m * rate_n);
