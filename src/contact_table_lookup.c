@@ -220,6 +220,11 @@ static void interp_point(const struct contact_point *const c[4],
                                + wb * (c[3]->angle_rad - c[2]->angle_rad)) / hx;
 }
 
+int contact_table_roll_beyond(const struct contact_table *t, double dphi_rad)
+{
+    return t->n_dphi == 1 && !t->roll && !(fabs(dphi_rad) <= CONTACT_FIRST_ORDER_MAX_RAD);
+}
+
 int contact_table_lookup(const struct contact_table *t, double ds_m, double dphi_rad,
                          struct contact_geometry *g)
 {

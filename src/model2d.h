@@ -154,6 +154,7 @@ struct model2d_wheel {
     int sliding;                    /* a loaded zone's bristle no longer follows the slip */
     int flange;                     /* the flange zone is loaded */
     int clamped;                    /* outside the contact table */
+    int roll_beyond;                /* dphi beyond the table's first order (contact.h) */
     int derailed;                   /* the flange over the rail top, lifted (derailment.h) */
     double energy_j;                /* the contact's Hertz and bristle energy (J) */
 };

@@ -344,6 +344,7 @@ int model2d_contact_force(const struct model2d *m, int w, const struct model2d_p
         o->sliding = sliding;
         o->flange = nz[MODEL2D_FLANGE] > 0;
         o->clamped = clamped;
+        o->roll_beyond = contact_table_roll_beyond(&m->table, k.dphi);
         o->derailed = derailment_reached(&m->derail, k.ds, k.dz);
         o->energy_j = wheel_energy(m, &g, k.dz, bristle);
     }

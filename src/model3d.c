@@ -216,8 +216,17 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
                          const struct model3d_options *opt)
 {
     static const struct contact_pair_choice none = {0};
-    struct contact_pair_choice pair;
-    int rc = contact_profile_keys(kv, opt ? &opt->pair : &none, &pair);
+    struct contact_pair_choice pair, ask = opt ? opt->pair : none;
+    /* On the rigid track only the wheelset rolls relative to the rails (below 1 mrad, the
+     * first order's bound, which stops the run beyond it: contact.h), and the one-row
+     * table's cells spread the flange contact's passage from the root to the flank over
+     * 0.1 mm of lateral shift, where the exact search passes within ~10 um: there the
+     * rigid track's flange impacts at speed converge under the first order and not under
+     * the search (tests/test_model3d.c, test_convergence). So the rigid track takes the
+     * first order unless the job names the geometry. */
+    if (!ask.relative_roll && m->track == MODEL3D_TRACK_RIGID)
+        ask.relative_roll = "first_order";
+    int rc = contact_profile_keys(kv, &ask, &pair);
     if (rc < 0)
         return rc;
     if ((rc = profile_load(&m->wheel_profile, pair.wheel)) < 0 ||

@@ -194,6 +194,7 @@ struct model3d_wheel {
     double normal_n[MODEL3D_ZONES], angle_rad[MODEL3D_ZONES], delta_m[MODEL3D_ZONES];
     double creep_x_n, creep_t_n;            /* on the wheel, summed over the zones */
     int lifted, flange, sliding, clamped;
+    int roll_beyond;                        /* dphi beyond the first order (contact.h) */
     int derailed;                           /* derailment.h's criterion at (ds, dz) */
 };
 

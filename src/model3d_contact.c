@@ -273,6 +273,7 @@ int model3d_contact_force(const struct model3d *m, double t, int wheel, const do
         o->flange = o->delta_m[1] > 0;
         o->sliding = sliding;
         o->clamped = clamped;
+        o->roll_beyond = contact_table_roll_beyond(&m->table, k.dphi);
         o->derailed = derailment_reached(&m->derail, k.ds, k.dz);
     }
     return clamped;

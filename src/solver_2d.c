@@ -165,6 +165,14 @@ static int check_state(struct run2d *r, double t, const double *y,
                  y[3 * MODEL2D_RAIL_L + MODEL2D_PHI], y[3 * MODEL2D_RAIL_R + MODEL2D_PHI], t);
         return SOLVE2D_DIVERGED;
     }
+    for (int w = 0; w < MODEL2D_WHEELS; w++)
+        if (wh[w].roll_beyond) {
+            snprintf(r->diverged, sizeof r->diverged, "the run left the model's range: wheel %s rolls "
+                     "%.2f mrad relative to its rail at t = %g s, beyond the %.1f mrad where "
+                     "relative_roll = first_order holds (contact.h); use relative_roll = exact",
+                     w == 0 ? "left" : "right", wh[w].dphi_rad * 1e3, t, CONTACT_FIRST_ORDER_MAX_RAD * 1e3);
+            return SOLVE2D_DIVERGED;
+        }
     /* W = integral of the base excitation's power -a_g sum m_y v_y (trapezoid) */
     double ag = m->ground ? record_accel_at(m->ground, t) : 0.0, power = 0.0;
     double az = record_accel_scaled_at(m->ground_z, m->ground_z_factor, t);

@@ -75,6 +75,7 @@ struct run3d {
     long hist_every, n_samples;
     double t_stop;              /* a diverged run: when, and the wheel (-1: the state) */
     int wheel_stop;
+    double roll_stop_rad;       /* NAN, or the relative roll beyond the first order */
     int stop_closed[2];         /* each bump stop closed at the last sample */
     long stop_impacts;
     double max_stop_force_n;
@@ -213,7 +214,7 @@ static int wheel_state(const struct model3d *m, const double *y, const struct mo
         if (wh[w].derailed)
             return SOLVE3D_DERAILED;
     for (int w = 0; w < MODEL3D_WHEELS; w++)
-        if (wh[w].clamped) {
+        if (wh[w].clamped || wh[w].roll_beyond) {
             *wheel = w;
             return SOLVE3D_DIVERGED;
         }
@@ -229,6 +230,7 @@ static int sample3d(double t, const double *y, void *user)
     if (status == SOLVE3D_DIVERGED) {
         r->t_stop = t;
         r->wheel_stop = wheel;
+        r->roll_stop_rad = wheel >= 0 && wh[wheel].roll_beyond ? wh[wheel].dphi_rad : NAN;
         return status;
     }
     for (int j = 0; j < MODEL3D_WHEELSETS; j++) {
@@ -633,10 +635,16 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     out->klu_cpu_s = strcmp(k.integrator, "zhai") ? st.klu_cpu_s : NAN;
     if (rc == SOLVE3D_DIVERGED) {
         snprintf(out->status, sizeof out->status, "%s", "diverged");
-        rc = r->wheel_stop < 0
-                 ? error_run("3D run diverged at t = %.6g s: the state is no longer finite", r->t_stop)
-                 : error_run("3D run diverged at t = %.6g s: wheel %d left the contact table without "
-                             "derailing (derailment.h)", r->t_stop, r->wheel_stop);
+        if (r->wheel_stop < 0)
+            rc = error_run("3D run diverged at t = %.6g s: the state is no longer finite", r->t_stop);
+        else if (isfinite(r->roll_stop_rad))
+            rc = error_run("3D run left the model's range at t = %.6g s: wheel %d rolls %.2f mrad "
+                           "relative to its rail, beyond the %.1f mrad where relative_roll = "
+                           "first_order holds (contact.h); use relative_roll = exact", r->t_stop,
+                           r->wheel_stop, r->roll_stop_rad * 1e3, CONTACT_FIRST_ORDER_MAX_RAD * 1e3);
+        else
+            rc = error_run("3D run diverged at t = %.6g s: wheel %d left the contact table without "
+                           "derailing (derailment.h)", r->t_stop, r->wheel_stop);
         goto done;
     }
     if (rc < 0)

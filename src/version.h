@@ -14,6 +14,7 @@
  * order 2 on the rigid and lumped tracks; the 2D tolerances under relative_roll = exact;
  * on the FE track the rails' roll at the vehicle's tolerance, the linear systems reduced
  * by their kinematic rows and the Jacobian refreshed every half element of travel (landed
- * just before 7) */
-#define RQ_SOLVER_VERSION "solver-7"
+ * just before 7); 8: relative_roll = exact the default of every params file, and a run
+ * under first_order stops once a wheel rolls beyond 1 mrad relative to its rail */
+#define RQ_SOLVER_VERSION "solver-8"
 #endif

@@ -55,18 +55,22 @@ check "... with status derailed" test "$(col status "$RQ_TMP/d.csv")" = derailed
 lift=$(col max_lift_mm "$RQ_TMP/d.csv")
 check "... at a wheel lift of the flange height ($lift mm >= 28)" \
     awk -v v="$lift" 'BEGIN { exit !(v + 0 >= 28.0 && v + 0 < 30) }'
-# relative_roll (contact.h): a word outside the set is bad input naming the key; exact
-# searches the rolled gap profiles, and at the El Centro threshold (the rails roll 4-6
-# mrad relative to the wheelset) it finds the gauge-shoulder contact that the first
-# order misses: the 0.05 s Q/P rises (0.153 -> 0.175 when measured).
+# relative_roll (contact.h): a word outside the set is bad input naming the key. exact
+# (the default) searches the rolled gap profiles; at the El Centro threshold the rails
+# roll 4-6 mrad relative to the wheelset, where the first order misses the gauge-shoulder
+# contact (81 um of gap at 3 mrad): a run with first_order stops with exit 1 once a wheel
+# rolls beyond its 1 mrad (CONTACT_FIRST_ORDER_MAX_RAD) instead of giving that answer.
 rq solve model=2d record=sine:5:2 pga_g=0.05 relative_roll=second_order >/dev/null 2>"$RQ_TMP/err"
 check "relative_roll=second_order is bad input (exit 2)" test $? -eq 2
 check "... and the message names the key" grep -q "relative_roll" "$RQ_TMP/err"
 rq solve model=2d record=records/elcentro-1940-ns.rec pga_g=0.155 relative_roll=first_order >"$RQ_TMP/fo.csv" 2>"$RQ_TMP/err"
-rq solve model=2d record=records/elcentro-1940-ns.rec pga_g=0.155 relative_roll=exact >"$RQ_TMP/ex.csv" 2>>"$RQ_TMP/err"
-fo=$(col max_qp_005 "$RQ_TMP/fo.csv") ex=$(col max_qp_005 "$RQ_TMP/ex.csv")
-check "El Centro 0.155 g: relative_roll=exact raises the 0.05 s Q/P by over 8 % ($fo -> $ex)" \
-    awk -v a="$fo" -v b="$ex" 'BEGIN { exit !(a + 0 > 0.1 && b + 0 > 1.08 * a) }'
+check "El Centro 0.155 g, relative_roll=first_order: the run fails (exit 1)" test $? -eq 1
+check "... saying the wheel rolled beyond the first order and what to use" \
+    grep -q "beyond the 1.0 mrad where relative_roll = first_order holds.*use relative_roll = exact" "$RQ_TMP/err"
+rq solve model=2d record=records/elcentro-1940-ns.rec pga_g=0.155 >"$RQ_TMP/ex.csv" 2>"$RQ_TMP/err"
+ex=$(col max_qp_005 "$RQ_TMP/ex.csv")
+check "El Centro 0.155 g at the defaults (exact): the 0.05 s Q/P $ex (0.1754 when measured; first order 0.153)" \
+    awk -v b="$ex" 'BEGIN { exit !(b + 0 > 0.170 && b + 0 < 0.181) }'
 # exact's passages between valleys are sharp: at the first order's tolerances the rig's
 # flange contact left a raw spike (El Centro 0.06 g: max Q/P 0.375 against 0.126 at rtol
 # 1e-7 / atol 5e-9, its defaults under exact)

@@ -694,6 +694,17 @@ static void test_roll_search(void)
     double ds_f = 0, ds_s = 0, e_first = worst_roll_error(&first, &wheel, &rail, 3e-3, &ds_f);
     ok(e_first > 15e-6, "first order about zero roll, 3 mrad: the closest gap off by %.1f um "
        "(at ds %+.1f mm; the valley the roll brings is missed)", e_first * 1e6, ds_f * 1e3);
+    /* the first order's bound (CONTACT_FIRST_ORDER_MAX_RAD, contact.h): within it the
+     * gap stays within tens of um; the solvers stop a run that rolls beyond it */
+    double e_bound = worst_roll_error(&first, &wheel, &rail, CONTACT_FIRST_ORDER_MAX_RAD, &ds_f);
+    ok(e_bound < 15e-6, "first order at its bound, +-%.1f mrad: the closest gap within %.1f um of the "
+       "exact geometry (at ds %+.1f mm; contact.h says 13 um)",
+       CONTACT_FIRST_ORDER_MAX_RAD * 1e3, e_bound * 1e6, ds_f * 1e3);
+    ok(!contact_table_roll_beyond(&first, 0.99 * CONTACT_FIRST_ORDER_MAX_RAD) &&
+           contact_table_roll_beyond(&first, -1.01 * CONTACT_FIRST_ORDER_MAX_RAD) &&
+           contact_table_roll_beyond(&first, NAN) && !contact_table_roll_beyond(&search, 0.03),
+       "contact_table_roll_beyond: the first order beyond +-%.1f mrad (and NaN), the search never",
+       CONTACT_FIRST_ORDER_MAX_RAD * 1e3);
     static const double rolls[] = {0.5e-3, 1e-3, 2e-3, 3e-3, 5e-3};
     for (size_t k = 0; k < sizeof rolls / sizeof rolls[0]; k++) {
         double e = worst_roll_error(&search, &wheel, &rail, rolls[k], &ds_s);

@@ -498,14 +498,17 @@ static void test_energy(void)
      * 0.2-0.5 mm short of the jump of the tread contact point to the rail's shoulder
      * (the table's gap0 has a kink there, smoothed over one 0.1 mm cell): still
      * conservative, but resolving it costs BDF numerical dissipation of ~1e-3 to 1e-2,
-     * which would measure the integrator, not the model. */
+     * which would measure the integrator, not the model. With relative_roll = exact
+     * the rolled gap's passages (contact_roll.c's smooth minimum) add curvature the
+     * integrator must resolve: the drift was 2.7e-4 at rtol 1e-9 and 1.3e-5 at 1e-11,
+     * falling with the tolerance (integrator error, not a model that makes energy). */
     y[3 * MODEL2D_CAR + MODEL2D_Y] += 0.6e-3;
     y[3 * MODEL2D_CAR + MODEL2D_Z] += 3e-3;
     y[3 * MODEL2D_CAR + MODEL2D_PHI] += 0.3e-3;
     y[3 * MODEL2D_BOGIE + MODEL2D_Y] += 0.15e-3;
     struct trace tr = {.m = &m, .e0 = model2d_energy(&m, y), .ds_min = INFINITY, .ds_max = -INFINITY};
     double e_vib = tr.e0 - e_eq;
-    int rc = run_cvode(&m, y, 10.0, 1e-9, 1e-11, 1e-3, &tr);
+    int rc = run_cvode(&m, y, 10.0, 1e-11, 1e-13, 1e-3, &tr);
     ok(rc == 0 && tr.e_max_dev < 1e-4 * e_vib,
        "V3: energy drift %.2e J over 10 s = %.1e of the vibration energy %.3f J (< 1e-4)",
        tr.e_max_dev, tr.e_max_dev / e_vib, e_vib);

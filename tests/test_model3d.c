@@ -664,8 +664,9 @@ static int stick_sample(double t, const double *y, void *user)
 }
 
 /* At rest under a steady lateral ground acceleration a (faded in over 1 s, then held),
- * dampers on: observed from t_from to t_end. */
-static int steady_push(double a_g, double t_end, struct stick_obs *o)
+ * dampers on, on the params file's track or the named one: observed from t_from to
+ * t_end. */
+static int steady_push(double a_g, double t_end, const char *track, struct stick_obs *o)
 {
     static double accel[401];
     struct record rec = {.npts = 401, .dt_s = 0.01, .accel_m_s2 = accel};
@@ -676,7 +677,8 @@ static int steady_push(double a_g, double t_end, struct stick_obs *o)
     struct kvfile kv;
     struct model3d m;
     static double y[MODEL3D_NY];
-    if (load(&m, &kv, NULL) < 0 || model3d_static_solve(&m, y, NULL) < 0)
+    struct model3d_options opt = {.track = track, .dampers = 1, .creep = 1};
+    if (load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y, NULL) < 0)
         return -1;
     m.ground = &rec;
     static int col_ptr[MODEL3D_NY + 1], row_idx[MODEL3D_NY * MODEL3D_NY];
@@ -701,13 +703,14 @@ static int steady_push(double a_g, double t_end, struct stick_obs *o)
 static void test_stick_slip(void)
 {
     struct stick_obs lo = {.t_from = 1.5}, hi = {.t_from = 0};
-    int rc = steady_push(0.1, 4.0, &lo);
+    int rc = steady_push(0.1, 4.0, NULL, &lo);
     ok(rc == 0 && !lo.sliding && lo.ds_drift < 2e-5,
        "at rest under a steady 0.1 g: every contact sticks (largest |T| %.2f mu N), wheel 1 moves %.1f um "
        "over its rail from 1.5 to 4 s (no drift)", lo.ratio_max, lo.ds_drift * 1e6);
-    /* 2.5 s: the wheels slide from ~1 s; held on the gauge shoulder beyond 2.7 s, CVODE
-     * fails (error test) since the contact tables' second-point fade (open in the report) */
-    rc = steady_push(0.5, 2.5, &hi);
+    /* 2.5 s: the wheels slide from ~1 s. On the rigid track: on the lumped one the rails
+     * roll with the wheels pressed against them, which the friction law does not need
+     * (and the exact relative roll makes slow to integrate: over 5 min of CPU) */
+    rc = steady_push(0.5, 2.5, "rigid", &hi);
     ok(rc == 0 && hi.sliding && hi.ratio_sliding > 0.999 && hi.ratio_max < 1 + 1e-9,
        "at rest under a steady 0.5 g: the contacts slide at mu N (largest |T| while sliding %.4f mu N, "
        "never above: %.6f)", hi.ratio_sliding, hi.ratio_max);
@@ -773,13 +776,15 @@ static void test_speed_smooth_sine(void)
            a.max_rel_lat_mm, b.max_rel_lat_mm, a.max_qp, b.max_qp);
 }
 
-/* States A, B, C at 300 km/h under a 0.1 g sine (the records are not needed): the
- * Table 6 figures of this model. */
+/* States A, B, C at 300 km/h under a 0.1 g sine (the records are not needed), on the
+ * class-6 track at the paper's +-4 mm (jobs/paper3d.campaign): the Table 6 figures of
+ * this model. */
 static void test_superposition(void)
 {
     struct peaks a, b, c;
-    int rc = solve(&a, "state=A", "speed_kmh=300", "seed=1", "record=sine:5:2", "pga_g=0.1", "duration_s=3", NULL);
-    rc |= solve(&b, "state=B", "speed_kmh=300", "seed=1", "duration_s=3", NULL);
+    int rc = solve(&a, "state=A", "speed_kmh=300", "seed=1", "record=sine:5:2", "pga_g=0.1", "duration_s=3",
+                   "irregularity_peak_mm=4", NULL);
+    rc |= solve(&b, "state=B", "speed_kmh=300", "seed=1", "duration_s=3", "irregularity_peak_mm=4", NULL);
     rc |= solve(&c, "state=C", "speed_kmh=300", "record=sine:5:2", "pga_g=0.1", "duration_s=3", NULL);
     ok(rc == 0 && isfinite(a.max_qp_005) && isfinite(b.max_qp_005) && isfinite(c.max_qp_005),
        "States A, B, C run");
@@ -827,7 +832,14 @@ static void test_against_2d(void)
 /* Convergence on the rigid track at 300 km/h (State A, class-6 track at +-4 mm, the
  * 2 Hz sine at 0.1 g): raw max Q/P and its 0.05 s value move less than 2 % when the
  * tolerances are tightened tenfold (rtol 1e-6 -> 1e-7, atol 1e-8 -> 1e-9 m). Without the
- * contact damping and the restarts at contact events the 0.05 s value moved 4.4 %. At
+ * contact damping and the restarts at contact events the 0.05 s value moved 4.4 %. The
+ * rigid track takes relative_roll = first_order (model3d.c, build_contact): only the
+ * wheelset rolls there (below the 1 mrad bound here), and the table's cells spread the
+ * passage of the flange contact from the root to the flank over 0.1 mm of lateral shift.
+ * The exact search passes within ~10 um there (the flank valley is born at the passage),
+ * and on this rigid track its flange impacts do not converge (0.05 s rule 0.140 / 0.296 /
+ * 0.140 at rtol 1e-6 / 1e-7 / 1e-8 when measured); on the lumped track they do
+ * (test_tolerance_kinds). At
  * 0.3 g, where the wheels lift and strike their flanges, the figures are printed: the
  * 0.05 s value converges, the raw peak (a sample in a flange impact with the tread
  * unloaded, P ~ 4 kN) moves by a few %. */
