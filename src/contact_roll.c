@@ -2,6 +2,7 @@
  * profiles of the ds nodes and their search at the lookup (contact_roll.h says why and
  * what). */
 #include "contact_roll.h"
+#include "contact_roll_scan.h"
 #include "contact_table_point.h"
 #include "error.h"
 
@@ -15,6 +16,7 @@ void contact_roll_release(struct contact_roll *r)
         return;
     free(r->z_rail);
     free(r->node);
+    free(r->block);
     memset(r, 0, sizeof *r);
 }
 
@@ -112,7 +114,10 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
             node_sample(w, u, r->z_rail[j], r->slope_rail[j], n);
         }
     }
-    return RQ_OK;
+    int rc = contact_roll_scan_build(r);
+    if (rc != RQ_OK)
+        contact_roll_release(r);
+    return rc;
 }
 
 int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
@@ -179,21 +184,6 @@ static int exact_at(const struct roll_at *a, size_t j, struct exact_sample *e)
     e->Gs = a->on_ds * (gs + p * as);
     e->Gxs = a->on_ds * (gxs + p * axs);
     return 1;
-}
-
-/* G at every sample, Hermite along ds as exact_at, so that the valleys are ranked by
- * their true depth (a linear estimate along ds errs by up to 0.5 um, and on the flange
- * root of S1002 / 60E1 two valleys 4 mm apart lie within 1 um of each other: ranked by
- * the estimate, the lookup took the wrong one for the closest point and the gap jumped
- * by 2.5 um within 1 um of lateral shift); NAN where the wheel is not over x_j. */
-static void samples_all(const struct roll_at *a, double *G)
-{
-    const struct contact_roll *r = a->r;
-    const struct contact_roll_sample *n0 = &r->node[a->i * r->nx], *n1 = n0 + r->nx;
-    double p = a->dphi;
-    for (size_t j = 0; j < r->nx; j++)
-        G[j] = along_ds(a, a->b, n0[j].g + p * n0[j].a, n0[j].gs + p * n0[j].as, n1[j].g + p * n1[j].a,
-                        n1[j].gs + p * n1[j].as);
 }
 
 /* A stationary point of the cubic in x on [x_j, x_j+1] from its end samples e0, e1: a
@@ -427,51 +417,15 @@ static void deepest_near(const struct roll_at *a, struct stat_point *sp)
     }
 }
 
-/* The valleys of the samples: every interior local minimum and the global minimum
- * (which may lie at an edge), at most CONTACT_ROLL_MAX_VALLEYS of the lowest, in *j; returns
- * how many. */
-#define CONTACT_ROLL_MAX_VALLEYS 8
-static size_t sample_valleys(const double *G, size_t nx, size_t *j)
-{
-    size_t n = 0, m = nx;
-    for (size_t k = 0; k < nx; k++) {
-        if (isnan(G[k]))
-            continue;
-        if (m == nx || G[k] < G[m])
-            m = k;
-        int left = k > 0 && !isnan(G[k - 1]), right = k + 1 < nx && !isnan(G[k + 1]);
-        if (!(left && right && G[k] < G[k - 1] && G[k] <= G[k + 1]))
-            continue;
-        if (n == CONTACT_ROLL_MAX_VALLEYS && G[j[n - 1]] <= G[k])
-            continue;                  /* full, and no lower than the highest kept */
-        size_t at = n < CONTACT_ROLL_MAX_VALLEYS ? n++ : n - 1;
-        j[at] = k;
-        for (size_t i = at; i > 0 && G[j[i]] < G[j[i - 1]]; i--) {
-            size_t t = j[i];
-            j[i] = j[i - 1];
-            j[i - 1] = t;
-        }
-    }
-    if (m == nx)
-        return 0;
-    for (size_t i = 0; i < n; i++)
-        if (j[i] == m)
-            return n;
-    if (n == CONTACT_ROLL_MAX_VALLEYS)
-        n--;
-    j[n++] = m;
-    return n;
-}
-
 /* The main point: the lowest exact minimum of the valleys; the second: the lowest other
  * (more than two samples away), with the highest sample between them as the start of the
  * ridge's search (*jr). A sample's rank is not its valley's: the cubic between samples
  * dips up to step^2 |G''| / 8 (2 um on the flange root) below them. */
-static int exact_valleys(const struct roll_at *a, const double *G, struct stat_point *p1,
+static int exact_valleys(const struct roll_at *a, struct contact_roll_scan *scan, struct stat_point *p1,
                          struct stat_point *p2, size_t *jr)
 {
     const struct contact_roll *r = a->r;
-    size_t j[CONTACT_ROLL_MAX_VALLEYS], n = sample_valleys(G, r->nx, j), best = n, next = n;
+    size_t j[CONTACT_ROLL_MAX_VALLEYS], n = contact_roll_scan_valleys(scan, j), best = n, next = n;
     struct stat_point v[CONTACT_ROLL_MAX_VALLEYS];
     for (size_t i = 0; i < n; i++) {
         local_extremum(a, j[i], 1, &v[i]);
@@ -491,9 +445,7 @@ static int exact_valleys(const struct roll_at *a, const double *G, struct stat_p
         return 1;
     *p2 = v[next];
     size_t lo = p1->j < p2->j ? p1->j : p2->j, hi = p1->j < p2->j ? p2->j : p1->j;
-    for (size_t k = lo + 1; k < hi; k++)
-        if (!isnan(G[k]) && (*jr == r->nx || G[k] > G[*jr]))
-            *jr = k;
+    *jr = contact_roll_scan_ridge(scan, lo, hi);
     return *jr < r->nx ? 2 : 1;
 }
 
@@ -501,21 +453,22 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
                         double dphi_rad, struct contact_geometry *g)
 {
     int cds = 0;
-    double fu, G[CONTACT_ROLL_MAX_SAMPLES];
+    double fu;
+    struct contact_roll_scan scan;
     struct roll_at a = {.r = r, .dphi = isfinite(dphi_rad) ? dphi_rad : 0.0};
     a.i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, &cds);
     a.ds = r->ds_min_m + ((double)a.i + fu) * r->ds_step_m;
     a.on_ds = cds ? 0.0 : 1.0;
     a.fu = fu;
     profile_hermite_basis(fu, a.b, a.db);
-    samples_all(&a, G);
+    contact_roll_scan_start(&scan, r, a.i, a.b, a.dphi);
     struct contact_point m, sec;
     struct stat_point p1 = {0}, p2 = {0}, ridge;
     size_t jr = 0;
     memset(g, 0, sizeof *g);
     contact_point_none(&sec);
     contact_point_none(&m);
-    int found = exact_valleys(&a, G, &p1, &p2, &jr);
+    int found = exact_valleys(&a, &scan, &p1, &p2, &jr);
     if (found) {
         double sl1[3], sl2[3];
         point_of(&a, &p1, &m, sl1);

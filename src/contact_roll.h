@@ -56,17 +56,22 @@
 /* Most samples a gap profile may have (a rail head with its margins is ~80 mm: 800). */
 #define CONTACT_ROLL_MAX_SAMPLES 1000
 
-/* Node data of one sample: g, A and their derivatives in x, ds and both. */
+/* Node data of one sample: g, A and their derivatives in ds, x and both (the scan of
+ * every sample, contact_roll_scan.h, reads the first four). */
 struct contact_roll_sample {
-    double g, gx, gs, gxs, a, ax, as, axs;
+    double g, gs, a, as, gx, gxs, ax, axs;
 };
+
+struct contact_roll_block;   /* contact_roll_scan.h */
 
 struct contact_roll {
     double *x;                 /* rail abscissae x_j (pair frame), nx of them */
     size_t nx, n_ds;
     double *z_rail, *slope_rail;         /* per sample */
     struct contact_roll_sample *node;    /* [i * nx + j]; g = NAN: no wheel over x_j */
+    struct contact_roll_block *block;    /* per ds cell, the bounds of its sample blocks */
     double offset_m, cant_rad, radius_m, ds_min_m, ds_step_m;
+    int full_scan;             /* tests only: 1 evaluates every sample (no block skipped) */
 };
 
 /* Gives the one-row table t (built from wheel and rail, contact.h) its gap profiles:
