@@ -7,6 +7,7 @@
 #include "error.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -143,47 +144,70 @@ int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
 
 /* ---- the lookup ------------------------------------------------------------------- */
 
-/* One lookup's state: the cell along ds, its Hermite weights, the roll. */
-struct roll_at {
-    const struct contact_roll *r;
-    size_t i;
-    double ds, dphi, on_ds, fu, b[4], db[4];
-};
-
 /* G at sample j interpolated in ds (Hermite), with its x slope Gx, the ds derivatives
  * Gs, Gxs, and the dphi derivatives A, Ax. */
 struct exact_sample {
     double G, Gx, Gs, Gxs, A, Ax;
 };
 
-/* The Hermite combination along ds (weights w) of a node field f0, f1 and its ds slope. */
-static double along_ds(const struct roll_at *a, const double *w, double f0, double fs0, double f1,
-                       double fs1)
+/* The exact samples one lookup has computed (the valleys' searches meet the same
+ * samples again), by j modulo ROLL_MEMO: within one lookup only, so the lookup stays a
+ * function of (ds, dphi) alone. */
+#define ROLL_MEMO 16
+struct roll_memo {
+    size_t j[ROLL_MEMO];           /* the sample held, or SIZE_MAX */
+    int over[ROLL_MEMO];           /* exact_at's return */
+    struct exact_sample e[ROLL_MEMO];
+};
+
+/* One lookup's state: the cell along ds, its Hermite weights (those of the slopes times
+ * the node step h, bh and dbh), the roll, the memo. */
+struct roll_at {
+    const struct contact_roll *r;
+    size_t i;
+    double ds, dphi, on_ds, fu, b[4], db[4], bh[4], dbh[4];
+    struct roll_memo *memo;
+};
+
+/* The Hermite combination along ds (weights w, the slopes' times h) of a node field f0,
+ * f1 and its ds slope. */
+static double along_ds(const double *w, double f0, double fs0, double f1, double fs1)
 {
-    double h = a->r->ds_step_m;
-    return w[0] * f0 + w[1] * h * fs0 + w[2] * f1 + w[3] * h * fs1;
+    return w[0] * f0 + w[1] * fs0 + w[2] * f1 + w[3] * fs1;
 }
 
 /* The exact sample j (returns 0 where the wheel is not over x_j at either node). */
-static int exact_at(const struct roll_at *a, size_t j, struct exact_sample *e)
+static int exact_compute(const struct roll_at *a, size_t j, struct exact_sample *e)
 {
     const struct contact_roll_sample *n0 = &a->r->node[a->i * a->r->nx + j], *n1 = n0 + a->r->nx;
     if (isnan(n0->g) || isnan(n1->g))
         return 0;
     double h = a->r->ds_step_m, p = a->dphi;
-    double g = along_ds(a, a->b, n0->g, n0->gs, n1->g, n1->gs);
-    double gx = along_ds(a, a->b, n0->gx, n0->gxs, n1->gx, n1->gxs);
-    double gs = along_ds(a, a->db, n0->g, n0->gs, n1->g, n1->gs) / h;
-    double gxs = along_ds(a, a->db, n0->gx, n0->gxs, n1->gx, n1->gxs) / h;
-    e->A = along_ds(a, a->b, n0->a, n0->as, n1->a, n1->as);
-    e->Ax = along_ds(a, a->b, n0->ax, n0->axs, n1->ax, n1->axs);
-    double as = along_ds(a, a->db, n0->a, n0->as, n1->a, n1->as) / h;
-    double axs = along_ds(a, a->db, n0->ax, n0->axs, n1->ax, n1->axs) / h;
+    double g = along_ds(a->bh, n0->g, n0->gs, n1->g, n1->gs);
+    double gx = along_ds(a->bh, n0->gx, n0->gxs, n1->gx, n1->gxs);
+    double gs = along_ds(a->dbh, n0->g, n0->gs, n1->g, n1->gs) / h;
+    double gxs = along_ds(a->dbh, n0->gx, n0->gxs, n1->gx, n1->gxs) / h;
+    e->A = along_ds(a->bh, n0->a, n0->as, n1->a, n1->as);
+    e->Ax = along_ds(a->bh, n0->ax, n0->axs, n1->ax, n1->axs);
+    double as = along_ds(a->dbh, n0->a, n0->as, n1->a, n1->as) / h;
+    double axs = along_ds(a->dbh, n0->ax, n0->axs, n1->ax, n1->axs) / h;
     e->G = g + p * e->A;
     e->Gx = gx + p * e->Ax;
     e->Gs = a->on_ds * (gs + p * as);
     e->Gxs = a->on_ds * (gxs + p * axs);
     return 1;
+}
+
+static int exact_at(const struct roll_at *a, size_t j, struct exact_sample *e)
+{
+    struct roll_memo *m = a->memo;
+    size_t k = j % ROLL_MEMO;
+    if (m->j[k] != j) {
+        m->j[k] = j;
+        m->over[k] = exact_compute(a, j, &m->e[k]);
+    }
+    *e = m->e[k];
+    return m->over[k];
 }
 
 /* A stationary point of the cubic in x on [x_j, x_j+1] from its end samples e0, e1: a
@@ -461,6 +485,14 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
     a.on_ds = cds ? 0.0 : 1.0;
     a.fu = fu;
     profile_hermite_basis(fu, a.b, a.db);
+    for (int k = 0; k < 4; k++) {
+        a.bh[k] = k % 2 ? a.b[k] * r->ds_step_m : a.b[k];
+        a.dbh[k] = k % 2 ? a.db[k] * r->ds_step_m : a.db[k];
+    }
+    struct roll_memo memo;
+    for (int k = 0; k < ROLL_MEMO; k++)
+        memo.j[k] = SIZE_MAX;
+    a.memo = &memo;
     contact_roll_scan_start(&scan, r, a.i, a.b, a.dphi);
     struct contact_point m, sec;
     struct stat_point p1 = {0}, p2 = {0}, ridge;
