@@ -329,20 +329,21 @@ static void point_of(const struct roll_at *a, const struct stat_point *sp, struc
     slope[0] = s;
     slope[1] = s_x * dx_ds;
     slope[2] = s_x * dx_dp;
-    memset(pt, 0, sizeof *pt);
-    pt->gap0_m = sp->G;
-    pt->dgap0_dds = sp->Gs;
-    pt->dgap0_ddphi = sp->Gp;
-    pt->angle_rad = atan(s);
-    pt->cos_angle = 1.0 / sqrt(q);
-    pt->dangle_dds = s_x / q * dx_ds;
-    pt->dcos_dds = -s / (q * sqrt(q)) * s_x * dx_ds;
-    pt->dcos_ddphi = -s / (q * sqrt(q)) * s_x * dx_dp;
-    pt->x_m = sp->x;
-    pt->z_m = zr;
     double cc = cos(r->cant_rad), sn = sin(r->cant_rad);
-    pt->s_rail_m = cc * sp->x + sn * zr;
-    pt->z_rail_m = -sn * sp->x + cc * zr;
+    *pt = (struct contact_point){
+        .gap0_m = sp->G,
+        .dgap0_dds = sp->Gs,
+        .dgap0_ddphi = sp->Gp,
+        .angle_rad = atan(s),
+        .cos_angle = 1.0 / sqrt(q),
+        .dangle_dds = s_x / q * dx_ds,
+        .dcos_dds = -s / (q * sqrt(q)) * s_x * dx_ds,
+        .dcos_ddphi = -s / (q * sqrt(q)) * s_x * dx_dp,
+        .x_m = sp->x,
+        .z_m = zr,
+        .s_rail_m = cc * sp->x + sn * zr,
+        .z_rail_m = -sn * sp->x + cc * zr,
+    };
     /* the turned wheel's point (uw, zw) back in the wheel's frame: its rolling radius */
     double uw = sp->x - r->offset_m - a->ds, zw = sp->G + zr;
     pt->radius_m = r->radius_m - (-sin(a->dphi) * uw + cos(a->dphi) * zw);
@@ -473,34 +474,41 @@ static int exact_valleys(const struct roll_at *a, struct contact_roll_scan *scan
     return *jr < r->nx ? 2 : 1;
 }
 
+/* The lookup's state at (ds, dphi): every field set (no zeroing: the lookup is called at
+ * every right-hand side); *cds set when ds lies outside the nodes. */
+static void roll_at_start(struct roll_at *a, const struct contact_roll *r, double ds_m, double dphi_rad,
+                          struct roll_memo *memo, int *cds)
+{
+    double fu;
+    a->r = r;
+    a->dphi = isfinite(dphi_rad) ? dphi_rad : 0.0;
+    a->i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, cds);
+    a->ds = r->ds_min_m + ((double)a->i + fu) * r->ds_step_m;
+    a->on_ds = *cds ? 0.0 : 1.0;
+    a->fu = fu;
+    profile_hermite_basis(fu, a->b, a->db);
+    for (int k = 0; k < 4; k++) {
+        a->bh[k] = k % 2 ? a->b[k] * r->ds_step_m : a->b[k];
+        a->dbh[k] = k % 2 ? a->db[k] * r->ds_step_m : a->db[k];
+    }
+    for (int k = 0; k < ROLL_MEMO; k++)
+        memo->j[k] = SIZE_MAX;
+    a->memo = memo;
+}
+
 int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
                         double dphi_rad, struct contact_geometry *g)
 {
     int cds = 0;
-    double fu;
     struct contact_roll_scan scan;
-    struct roll_at a = {.r = r, .dphi = isfinite(dphi_rad) ? dphi_rad : 0.0};
-    a.i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, &cds);
-    a.ds = r->ds_min_m + ((double)a.i + fu) * r->ds_step_m;
-    a.on_ds = cds ? 0.0 : 1.0;
-    a.fu = fu;
-    profile_hermite_basis(fu, a.b, a.db);
-    for (int k = 0; k < 4; k++) {
-        a.bh[k] = k % 2 ? a.b[k] * r->ds_step_m : a.b[k];
-        a.dbh[k] = k % 2 ? a.db[k] * r->ds_step_m : a.db[k];
-    }
     struct roll_memo memo;
-    for (int k = 0; k < ROLL_MEMO; k++)
-        memo.j[k] = SIZE_MAX;
-    a.memo = &memo;
+    struct roll_at a;
+    roll_at_start(&a, r, ds_m, dphi_rad, &memo, &cds);
     contact_roll_scan_start(&scan, r, a.i, a.b, a.dphi);
     struct contact_point m, sec;
     struct stat_point p1 = {0}, p2 = {0}, ridge;
     size_t jr = 0;
-    memset(g, 0, sizeof *g);
-    contact_point_none(&sec);
-    contact_point_none(&m);
-    int found = exact_valleys(&a, &scan, &p1, &p2, &jr);
+    int found = exact_valleys(&a, &scan, &p1, &p2, &jr), two = 0;
     if (found) {
         double sl1[3], sl2[3];
         point_of(&a, &p1, &m, sl1);
@@ -513,9 +521,17 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
                 lo = m;
                 hi = c2;
                 choose(&lo, &hi, sl1, sl2, &ridge, flange_zone_rad, &m, &sec);
+                two = 1;
             }
         }
+    } else {
+        contact_point_none(&m);
     }
+    if (!two)
+        contact_point_none(&sec);
+    /* every field of *g set (the nodes are the tables' only) */
+    g->node_main = (struct contact_node){0};
+    g->node_second = (struct contact_node){0};
     contact_point_set_main(g, &m);
     g->second = sec;
     contact_point_classify(&m, &sec, flange_zone_rad, &g->tread, &g->flange);

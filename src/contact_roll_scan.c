@@ -27,41 +27,69 @@ static size_t blocks_of(size_t nx)
     return (nx - 1 + CONTACT_ROLL_BLOCK - 1) / CONTACT_ROLL_BLOCK;
 }
 
-/* The ranges over one block (pairs k0..k1-1, samples k0..k1) of both nodes n[0], n[1]:
- * the difference quotients of g and A (lo, hi), of g_s and A_s (largest magnitude), the
- * largest |g|, |g_s|, |A|, |A_s| and the shortest pair; 0 if a sample has no wheel over
- * it. */
+/* The ranges over one block (pairs k0..k1-1, samples k0..k1) of a node's samples (then
+ * of both nodes of a cell): the difference quotients of g and A (lo, hi), of g_s and A_s
+ * (largest magnitude), the largest |g|, |g_s|, |A|, |A_s| and the shortest pair; open
+ * if a sample has no wheel over it. */
 struct block_range {
     double dg_lo, dg_hi, da_lo, da_hi, dgs, das, g, gs, a, as, dx_min;
+    int open;
 };
 
-static int block_range(const double *x, const struct contact_roll_sample *const n[2], size_t k0, size_t k1,
+static double max_of(double a, double b)
+{
+    return b > a ? b : a;
+}
+
+static double min_of(double a, double b)
+{
+    return b < a ? b : a;
+}
+
+static void node_range(const double *x, const struct contact_roll_sample *n, size_t k0, size_t k1,
                        struct block_range *q)
 {
     *q = (struct block_range){.dg_lo = INFINITY, .dg_hi = -INFINITY, .da_lo = INFINITY,
                               .da_hi = -INFINITY, .dx_min = INFINITY};
-    for (int i = 0; i < 2; i++) {
-        for (size_t k = k0; k <= k1; k++) {
-            if (isnan(n[i][k].g))
-                return 0;
-            q->g = fmax(q->g, fabs(n[i][k].g));
-            q->gs = fmax(q->gs, fabs(n[i][k].gs));
-            q->a = fmax(q->a, fabs(n[i][k].a));
-            q->as = fmax(q->as, fabs(n[i][k].as));
+    for (size_t k = k0; k <= k1; k++) {
+        if (isnan(n[k].g)) {
+            q->open = 1;
+            return;
         }
-        for (size_t k = k0; k < k1; k++) {
-            const struct contact_roll_sample *s0 = &n[i][k], *s1 = s0 + 1;
-            double dx = x[k + 1] - x[k], dg = (s1->g - s0->g) / dx, da = (s1->a - s0->a) / dx;
-            q->dg_lo = fmin(q->dg_lo, dg);
-            q->dg_hi = fmax(q->dg_hi, dg);
-            q->da_lo = fmin(q->da_lo, da);
-            q->da_hi = fmax(q->da_hi, da);
-            q->dgs = fmax(q->dgs, fabs((s1->gs - s0->gs) / dx));
-            q->das = fmax(q->das, fabs((s1->as - s0->as) / dx));
-            q->dx_min = fmin(q->dx_min, dx);
-        }
+        q->g = max_of(q->g, fabs(n[k].g));
+        q->gs = max_of(q->gs, fabs(n[k].gs));
+        q->a = max_of(q->a, fabs(n[k].a));
+        q->as = max_of(q->as, fabs(n[k].as));
     }
-    return q->dx_min > 0 && isfinite(q->dg_lo + q->dg_hi + q->da_lo + q->da_hi + q->dgs + q->das);
+    for (size_t k = k0; k < k1; k++) {
+        const struct contact_roll_sample *s0 = &n[k], *s1 = s0 + 1;
+        double dx = x[k + 1] - x[k], dg = (s1->g - s0->g) / dx, da = (s1->a - s0->a) / dx;
+        q->dg_lo = min_of(q->dg_lo, dg);
+        q->dg_hi = max_of(q->dg_hi, dg);
+        q->da_lo = min_of(q->da_lo, da);
+        q->da_hi = max_of(q->da_hi, da);
+        q->dgs = max_of(q->dgs, fabs((s1->gs - s0->gs) / dx));
+        q->das = max_of(q->das, fabs((s1->as - s0->as) / dx));
+        q->dx_min = min_of(q->dx_min, dx);
+    }
+    q->open = !(q->dx_min > 0) || !isfinite(q->dg_lo + q->dg_hi + q->da_lo + q->da_hi + q->dgs + q->das);
+}
+
+/* The ranges of a cell from those of its nodes. */
+static void cell_range(const struct block_range *q0, const struct block_range *q1, struct block_range *q)
+{
+    q->dg_lo = min_of(q0->dg_lo, q1->dg_lo);
+    q->dg_hi = max_of(q0->dg_hi, q1->dg_hi);
+    q->da_lo = min_of(q0->da_lo, q1->da_lo);
+    q->da_hi = max_of(q0->da_hi, q1->da_hi);
+    q->dgs = max_of(q0->dgs, q1->dgs);
+    q->das = max_of(q0->das, q1->das);
+    q->g = max_of(q0->g, q1->g);
+    q->gs = max_of(q0->gs, q1->gs);
+    q->a = max_of(q0->a, q1->a);
+    q->as = max_of(q0->as, q1->as);
+    q->dx_min = min_of(q0->dx_min, q1->dx_min);
+    q->open = q0->open || q1->open;
 }
 
 /* The block's coefficients. Over a pair, (G_k+1 - G_k) / dx is w0 and w2 times a
@@ -74,7 +102,7 @@ static int block_range(const double *x, const struct contact_roll_sample *const 
 static void block_bounds(const struct block_range *q, double h, struct contact_roll_block *bl)
 {
     double hq = 0.26 * h;     /* h / 4, rounded up */
-    double dg = fmax(fabs(q->dg_lo), fabs(q->dg_hi)), da = fmax(fabs(q->da_lo), fabs(q->da_hi));
+    double dg = max_of(fabs(q->dg_lo), fabs(q->dg_hi)), da = max_of(fabs(q->da_lo), fabs(q->da_hi));
     double cut0 = q->dx_min * (hq * q->dgs + SCAN_SLACK * (dg + hq * q->dgs)) + 2 * SCAN_ROUND * (q->g + hq * q->gs);
     double cut1 = q->dx_min * (hq * q->das + SCAN_SLACK * (da + hq * q->das)) + 2 * SCAN_ROUND * (q->a + hq * q->as);
     bl->up0 = q->dx_min * q->dg_lo - cut0;
@@ -85,17 +113,21 @@ static void block_bounds(const struct block_range *q, double h, struct contact_r
 
 int contact_roll_scan_build(struct contact_roll *r)
 {
-    size_t nb = blocks_of(r->nx), n_cells = r->n_ds - 1;
+    size_t nx = r->nx, nb = blocks_of(nx), n_cells = r->n_ds - 1;
+    struct block_range node[2][CONTACT_ROLL_MAX_BLOCKS];   /* of nodes c and c + 1 */
     r->block = malloc(n_cells * nb * sizeof *r->block);
     if (!r->block)
         return error_run("out of memory for the contact gap profiles' blocks (%zu x %zu)", n_cells, nb);
-    for (size_t c = 0; c < n_cells; c++)
+    for (size_t i = 0; i < r->n_ds; i++)
         for (size_t b = 0; b < nb; b++) {
-            const struct contact_roll_sample *n[2] = {&r->node[c * r->nx], &r->node[(c + 1) * r->nx]};
             size_t k0 = b * CONTACT_ROLL_BLOCK, k1 = k0 + CONTACT_ROLL_BLOCK;
+            node_range(r->x, &r->node[i * nx], k0, k1 < nx - 1 ? k1 : nx - 1, &node[i % 2][b]);
+            if (i == 0)
+                continue;
             struct block_range q;
-            struct contact_roll_block *bl = &r->block[c * nb + b];
-            if (block_range(r->x, n, k0, k1 < r->nx - 1 ? k1 : r->nx - 1, &q))
+            struct contact_roll_block *bl = &r->block[(i - 1) * nb + b];
+            cell_range(&node[(i - 1) % 2][b], &node[i % 2][b], &q);
+            if (!q.open)
                 block_bounds(&q, r->ds_step_m, bl);
             else   /* never decided: always evaluated */
                 *bl = (struct contact_roll_block){.up0 = -INFINITY, .down0 = -INFINITY};
@@ -201,30 +233,35 @@ static size_t keep_valley(const double *G, size_t k, size_t *j, size_t n)
     return n;
 }
 
-/* The lowest sample so far (*m, first of equals) and the valleys (*n in j) with sample k,
- * evaluated, the next in order of k. */
-static void valleys_visit(const struct contact_roll_scan *s, size_t k, size_t *m, size_t *j, size_t *n)
+/* Whether sample k (evaluated, over the wheel, 0 < k < nx - 1) is a valley: G_k < G_k-1
+ * and G_k <= G_k+1, both neighbours over the wheel; the pairs' trends where decided. */
+static int is_valley(const struct contact_roll_scan *s, size_t k)
 {
-    const double *G = s->G;
-    size_t nx = s->r->nx;
-    if (isnan(G[k]))
-        return;
-    if (*m == nx || G[k] < G[*m])
-        *m = k;
-    if (k > 0 && k + 1 < nx && pair_over_wheel(s, k - 1) && pair_over_wheel(s, k) && pair_falls(s, k - 1) &&
-        !pair_falls(s, k))
-        *n = keep_valley(G, k, j, *n);
+    return pair_over_wheel(s, k - 1) && pair_over_wheel(s, k) && pair_falls(s, k - 1) && !pair_falls(s, k);
 }
 
 size_t contact_roll_scan_valleys(const struct contact_roll_scan *s, size_t *j)
 {
+    const double *G = s->G;
     size_t nx = s->r->nx, n = 0, m = nx;
+    double low = 0;      /* G[m] */
     /* the evaluated samples in order of k (evaluated_end): the lowest and every valley
-     * are among them */
+     * are among them; inside an undecided block both pairs of a sample are its own */
     for (size_t b = 0; b < s->nb; b++)
-        for (size_t k = b * CONTACT_ROLL_BLOCK, k1 = evaluated_end(s, b); k < k1; k++)
-            valleys_visit(s, k, &m, j, &n);
-    valleys_visit(s, nx - 1, &m, j, &n);
+        for (size_t k0 = b * CONTACT_ROLL_BLOCK, k = k0, k1 = evaluated_end(s, b); k < k1; k++) {
+            double v = G[k];
+            if (isnan(v))
+                continue;
+            if (m == nx || v < low) {
+                m = k;
+                low = v;
+            }
+            if (k == k0 ? k > 0 && is_valley(s, k)
+                        : !isnan(G[k - 1]) && !isnan(G[k + 1]) && v < G[k - 1] && v <= G[k + 1])
+                n = keep_valley(G, k, j, n);
+        }
+    if (!isnan(G[nx - 1]) && (m == nx || G[nx - 1] < low))
+        m = nx - 1;   /* the last sample: no valley, maybe the lowest */
     if (m == nx)
         return 0;
     for (size_t i = 0; i < n; i++)
