@@ -1,0 +1,50 @@
+/* bench_contact_roll.c — the gap profiles of relative_roll = exact (contact_roll.h): build
+ * time and lookup cost, S1002 on 60E1 1:40, the 2D model's one-row table (601 ds nodes
+ * over +-30 mm). Goals: the profiles built in <= 120 ms (once per solver run) and a
+ * lookup <= 1 us (called for every wheel at every right-hand side; 3.3 us when every
+ * sample was evaluated, before contact_roll_scan.h). */
+#include "contact.h"
+#include "contact_roll.h"
+#include "error.h"
+
+#include <stdio.h>
+#include <time.h>
+
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int main(void)
+{
+    struct profile w = {0}, r = {0};
+    struct contact_table t = {0};
+    if (profile_load(&w, "models/profiles/s1002.prof") != RQ_OK
+        || profile_load(&r, "models/profiles/60e1.prof") != RQ_OK
+        || contact_table_build(&t, &w, &r, 0.46, -0.030, 0.030, 601, 0.0, 1) != RQ_OK)
+        return 1;
+    double t0 = cpu_s();
+    if (contact_table_add_roll(&t, &w, &r) != RQ_OK)
+        return 1;
+    double t1 = cpu_s();
+    /* the range of a 2D run near the threshold: ds within +-4 mm, +-6 mrad of roll */
+    const long n = 200000;
+    double sink = 0;
+    struct contact_geometry g;
+    for (long i = 0; i < n; i++) {
+        double ds = -0.004 + 0.008 * (double)(i % 1000) / 1000.0;
+        double dphi = -0.006 + 0.012 * (double)(i % 997) / 997.0;
+        contact_table_lookup(&t, ds, dphi, &g);
+        sink += g.gap0_m + g.second.gap0_m;
+    }
+    double t2 = cpu_s();
+    printf("exact-roll gap profiles (601 nodes x %zu samples): %.1f ms   goal <= 120 ms\n", t.roll->nx,
+           (t1 - t0) * 1e3);
+    printf("exact-roll lookup: %.2f us   goal <= 1 us   (checksum %.6g)\n", (t2 - t1) / (double)n * 1e6, sink);
+    contact_table_release(&t);
+    profile_release(&w);
+    profile_release(&r);
+    return 0;
+}
