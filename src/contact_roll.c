@@ -157,6 +157,7 @@ struct exact_sample {
 struct roll_memo {
     size_t j[ROLL_MEMO];           /* the sample held, or SIZE_MAX */
     int over[ROLL_MEMO];           /* exact_at's return */
+    int full[ROLL_MEMO];           /* its ds derivatives too */
     struct exact_sample e[ROLL_MEMO];
 };
 
@@ -176,35 +177,51 @@ static double along_ds(const double *w, double f0, double fs0, double f1, double
     return w[0] * f0 + w[1] * fs0 + w[2] * f1 + w[3] * fs1;
 }
 
-/* The exact sample j (returns 0 where the wheel is not over x_j at either node). */
-static int exact_compute(const struct roll_at *a, size_t j, struct exact_sample *e)
+/* The exact sample j without its ds derivatives (Gs, Gxs NAN); returns 0 where the
+ * wheel is not over x_j at either node. */
+static int exact_values(const struct roll_at *a, size_t j, struct exact_sample *e)
 {
     const struct contact_roll_sample *n0 = &a->r->node[a->i * a->r->nx + j], *n1 = n0 + a->r->nx;
     if (isnan(n0->g) || isnan(n1->g))
         return 0;
-    double h = a->r->ds_step_m, p = a->dphi;
+    double p = a->dphi;
     double g = along_ds(a->bh, n0->g, n0->gs, n1->g, n1->gs);
     double gx = along_ds(a->bh, n0->gx, n0->gxs, n1->gx, n1->gxs);
-    double gs = along_ds(a->dbh, n0->g, n0->gs, n1->g, n1->gs) / h;
-    double gxs = along_ds(a->dbh, n0->gx, n0->gxs, n1->gx, n1->gxs) / h;
     e->A = along_ds(a->bh, n0->a, n0->as, n1->a, n1->as);
     e->Ax = along_ds(a->bh, n0->ax, n0->axs, n1->ax, n1->axs);
-    double as = along_ds(a->dbh, n0->a, n0->as, n1->a, n1->as) / h;
-    double axs = along_ds(a->dbh, n0->ax, n0->axs, n1->ax, n1->axs) / h;
     e->G = g + p * e->A;
     e->Gx = gx + p * e->Ax;
-    e->Gs = a->on_ds * (gs + p * as);
-    e->Gxs = a->on_ds * (gxs + p * axs);
+    e->Gs = e->Gxs = NAN;
     return 1;
 }
 
-static int exact_at(const struct roll_at *a, size_t j, struct exact_sample *e)
+/* Its ds derivatives. */
+static void exact_slopes(const struct roll_at *a, size_t j, struct exact_sample *e)
+{
+    const struct contact_roll_sample *n0 = &a->r->node[a->i * a->r->nx + j], *n1 = n0 + a->r->nx;
+    double h = a->r->ds_step_m, p = a->dphi;
+    double gs = along_ds(a->dbh, n0->g, n0->gs, n1->g, n1->gs) / h;
+    double gxs = along_ds(a->dbh, n0->gx, n0->gxs, n1->gx, n1->gxs) / h;
+    double as = along_ds(a->dbh, n0->a, n0->as, n1->a, n1->as) / h;
+    double axs = along_ds(a->dbh, n0->ax, n0->axs, n1->ax, n1->axs) / h;
+    e->Gs = a->on_ds * (gs + p * as);
+    e->Gxs = a->on_ds * (gxs + p * axs);
+}
+
+/* The exact sample j, its ds derivatives too when full (the searches need them at the
+ * extremum only); returns 0 where the wheel is not over x_j at either node. */
+static int exact_at(const struct roll_at *a, size_t j, int full, struct exact_sample *e)
 {
     struct roll_memo *m = a->memo;
     size_t k = j % ROLL_MEMO;
     if (m->j[k] != j) {
         m->j[k] = j;
-        m->over[k] = exact_compute(a, j, &m->e[k]);
+        m->over[k] = exact_values(a, j, &m->e[k]);
+        m->full[k] = 0;
+    }
+    if (full && m->over[k] && !m->full[k]) {
+        exact_slopes(a, j, &m->e[k]);
+        m->full[k] = 1;
     }
     *e = m->e[k];
     return m->over[k];
@@ -271,7 +288,7 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
     const struct contact_roll *r = a->r;
     struct exact_sample e0, e1;
     memset(sp, 0, sizeof *sp);
-    if (!exact_at(a, j, &e0)) {
+    if (!exact_at(a, j, 0, &e0)) {
         sp->G = NAN;
         return;
     }
@@ -280,13 +297,15 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
         if ((dir < 0 && j == 0) || (dir > 0 && j + 1 >= r->nx))
             break;
         size_t k = dir > 0 ? j + 1 : j - 1;
-        if (!exact_at(a, k, &e1))
+        if (!exact_at(a, k, 0, &e1))
             break;
         const struct exact_sample *lo = dir > 0 ? &e0 : &e1, *hi = dir > 0 ? &e1 : &e0;
         size_t jl = dir > 0 ? j : k;
         double t, h = r->x[jl + 1] - r->x[jl];
         if (stationary(lo, hi, h, sense, &t)) {
-            cubic_at(lo, hi, h, t, sp);
+            exact_at(a, jl, 1, &e0);
+            exact_at(a, jl + 1, 1, &e1);
+            cubic_at(&e0, &e1, h, t, sp);
             sp->j = jl;
             sp->t = t;
             sp->x = r->x[jl] + t * h;
@@ -298,6 +317,7 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
         j = k;
         e0 = e1;
     }
+    exact_at(a, j, 1, &e0);
     sp->G = e0.G;
     sp->Gs = e0.Gs;
     sp->Gp = e0.A;
@@ -419,16 +439,19 @@ static void deepest_near(const struct roll_at *a, struct stat_point *sp)
     size_t from = sp->j > CONTACT_ROLL_NEAR ? sp->j - CONTACT_ROLL_NEAR : 0;
     size_t to = sp->j + CONTACT_ROLL_NEAR + 1 < r->nx ? sp->j + CONTACT_ROLL_NEAR : r->nx - 1;
     struct exact_sample e0, e1;
-    int have = exact_at(a, from, &e0);
+    int have = exact_at(a, from, 0, &e0);
     for (size_t k = from; k < to; k++) {
-        int next = exact_at(a, k + 1, &e1);
+        int next = exact_at(a, k + 1, 0, &e1);
         double t;
         /* only a bracketed minimum (slope - to +): a cubic with steep end slopes of one
          * sign can dip far below both samples, which no profile does */
         if (have && next && k != sp->j && e0.Gx < 0 && e1.Gx > 0 &&
             stationary(&e0, &e1, r->x[k + 1] - r->x[k], 1, &t)) {
             struct stat_point c = {0};
-            cubic_at(&e0, &e1, r->x[k + 1] - r->x[k], t, &c);
+            struct exact_sample f0, f1;
+            exact_at(a, k, 1, &f0);
+            exact_at(a, k + 1, 1, &f1);
+            cubic_at(&f0, &f1, r->x[k + 1] - r->x[k], t, &c);
             if (c.G < sp->G) {
                 c.j = k;
                 c.t = t;

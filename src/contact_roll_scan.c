@@ -256,8 +256,8 @@ size_t contact_roll_scan_valleys(const struct contact_roll_scan *s, size_t *j)
                 m = k;
                 low = v;
             }
-            if (k == k0 ? k > 0 && is_valley(s, k)
-                        : !isnan(G[k - 1]) && !isnan(G[k + 1]) && v < G[k - 1] && v <= G[k + 1])
+            /* (a comparison with a sample off the wheel, NAN, is false) */
+            if (k == k0 ? k > 0 && is_valley(s, k) : v < G[k - 1] && v <= G[k + 1])
                 n = keep_valley(G, k, j, n);
         }
     if (!isnan(G[nx - 1]) && (m == nx || G[nx - 1] < low))

@@ -1,7 +1,7 @@
 /* bench_contact_roll.c — the gap profiles of relative_roll = exact (contact_roll.h): build
  * time and lookup cost, S1002 on 60E1 1:40, the 2D model's one-row table (601 ds nodes
  * over +-30 mm). Goals: the profiles built in <= 120 ms (once per solver run) and a
- * lookup <= 1 us (called for every wheel at every right-hand side; 3.3 us when every
+ * lookup <= 1 us (called for every wheel at every right-hand side; 3.5 us when every
  * sample was evaluated, before contact_roll_scan.h). */
 #include "contact.h"
 #include "contact_roll.h"
@@ -29,13 +29,16 @@ int main(void)
     if (contact_table_add_roll(&t, &w, &r) != RQ_OK)
         return 1;
     double t1 = cpu_s();
-    /* the range of a 2D run near the threshold: ds within +-4 mm, +-6 mrad of roll */
+    /* the range of the 2D El Centro run at 0.155 g (ds within 0.2 mm of centre, the
+     * rails' roll within 4 mrad, 0.75 mrad rms: mostly the crown and the gauge shoulder,
+     * two valleys) and, one lookup in four, of a run at the flange (ds within 8 mm) */
     const long n = 200000;
     double sink = 0;
     struct contact_geometry g;
     for (long i = 0; i < n; i++) {
-        double ds = -0.004 + 0.008 * (double)(i % 1000) / 1000.0;
-        double dphi = -0.006 + 0.012 * (double)(i % 997) / 997.0;
+        int flange = i % 4 == 3;
+        double ds = (flange ? 0.008 : 0.0002) * (-1.0 + 2.0 * (double)(i % 1000) / 1000.0);
+        double dphi = (flange ? 0.006 : 0.002) * (-1.0 + 2.0 * (double)(i % 997) / 997.0);
         contact_table_lookup(&t, ds, dphi, &g);
         sink += g.gap0_m + g.second.gap0_m;
     }
