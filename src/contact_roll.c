@@ -2,10 +2,12 @@
  * profiles of the ds nodes and their search at the lookup (contact_roll.h says why and
  * what). */
 #include "contact_roll.h"
+#include "contact_roll_scan.h"
 #include "contact_table_point.h"
 #include "error.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -15,6 +17,7 @@ void contact_roll_release(struct contact_roll *r)
         return;
     free(r->z_rail);
     free(r->node);
+    free(r->block);
     memset(r, 0, sizeof *r);
 }
 
@@ -112,7 +115,10 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
             node_sample(w, u, r->z_rail[j], r->slope_rail[j], n);
         }
     }
-    return RQ_OK;
+    int rc = contact_roll_scan_build(r);
+    if (rc != RQ_OK)
+        contact_roll_release(r);
+    return rc;
 }
 
 int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
@@ -138,62 +144,87 @@ int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
 
 /* ---- the lookup ------------------------------------------------------------------- */
 
-/* One lookup's state: the cell along ds, its Hermite weights, the roll. */
-struct roll_at {
-    const struct contact_roll *r;
-    size_t i;
-    double ds, dphi, on_ds, fu, b[4], db[4];
-};
-
 /* G at sample j interpolated in ds (Hermite), with its x slope Gx, the ds derivatives
  * Gs, Gxs, and the dphi derivatives A, Ax. */
 struct exact_sample {
     double G, Gx, Gs, Gxs, A, Ax;
 };
 
-/* The Hermite combination along ds (weights w) of a node field f0, f1 and its ds slope. */
-static double along_ds(const struct roll_at *a, const double *w, double f0, double fs0, double f1,
-                       double fs1)
+/* The exact samples one lookup has computed (the valleys' searches meet the same
+ * samples again), by j modulo ROLL_MEMO: within one lookup only, so the lookup stays a
+ * function of (ds, dphi) alone. */
+#define ROLL_MEMO 16
+struct roll_memo {
+    size_t j[ROLL_MEMO];           /* the sample held, or SIZE_MAX */
+    int over[ROLL_MEMO];           /* exact_at's return */
+    int full[ROLL_MEMO];           /* its ds derivatives too */
+    struct exact_sample e[ROLL_MEMO];
+};
+
+/* One lookup's state: the cell along ds, its Hermite weights (those of the slopes times
+ * the node step h, bh and dbh), the roll, the memo. */
+struct roll_at {
+    const struct contact_roll *r;
+    size_t i;
+    double ds, dphi, on_ds, fu, b[4], db[4], bh[4], dbh[4];
+    struct roll_memo *memo;
+};
+
+/* The Hermite combination along ds (weights w, the slopes' times h) of a node field f0,
+ * f1 and its ds slope. */
+static double along_ds(const double *w, double f0, double fs0, double f1, double fs1)
 {
-    double h = a->r->ds_step_m;
-    return w[0] * f0 + w[1] * h * fs0 + w[2] * f1 + w[3] * h * fs1;
+    return w[0] * f0 + w[1] * fs0 + w[2] * f1 + w[3] * fs1;
 }
 
-/* The exact sample j (returns 0 where the wheel is not over x_j at either node). */
-static int exact_at(const struct roll_at *a, size_t j, struct exact_sample *e)
+/* The exact sample j without its ds derivatives (Gs, Gxs NAN); returns 0 where the
+ * wheel is not over x_j at either node. */
+static int exact_values(const struct roll_at *a, size_t j, struct exact_sample *e)
 {
     const struct contact_roll_sample *n0 = &a->r->node[a->i * a->r->nx + j], *n1 = n0 + a->r->nx;
     if (isnan(n0->g) || isnan(n1->g))
         return 0;
-    double h = a->r->ds_step_m, p = a->dphi;
-    double g = along_ds(a, a->b, n0->g, n0->gs, n1->g, n1->gs);
-    double gx = along_ds(a, a->b, n0->gx, n0->gxs, n1->gx, n1->gxs);
-    double gs = along_ds(a, a->db, n0->g, n0->gs, n1->g, n1->gs) / h;
-    double gxs = along_ds(a, a->db, n0->gx, n0->gxs, n1->gx, n1->gxs) / h;
-    e->A = along_ds(a, a->b, n0->a, n0->as, n1->a, n1->as);
-    e->Ax = along_ds(a, a->b, n0->ax, n0->axs, n1->ax, n1->axs);
-    double as = along_ds(a, a->db, n0->a, n0->as, n1->a, n1->as) / h;
-    double axs = along_ds(a, a->db, n0->ax, n0->axs, n1->ax, n1->axs) / h;
+    double p = a->dphi;
+    double g = along_ds(a->bh, n0->g, n0->gs, n1->g, n1->gs);
+    double gx = along_ds(a->bh, n0->gx, n0->gxs, n1->gx, n1->gxs);
+    e->A = along_ds(a->bh, n0->a, n0->as, n1->a, n1->as);
+    e->Ax = along_ds(a->bh, n0->ax, n0->axs, n1->ax, n1->axs);
     e->G = g + p * e->A;
     e->Gx = gx + p * e->Ax;
-    e->Gs = a->on_ds * (gs + p * as);
-    e->Gxs = a->on_ds * (gxs + p * axs);
+    e->Gs = e->Gxs = NAN;
     return 1;
 }
 
-/* G at every sample, Hermite along ds as exact_at, so that the valleys are ranked by
- * their true depth (a linear estimate along ds errs by up to 0.5 um, and on the flange
- * root of S1002 / 60E1 two valleys 4 mm apart lie within 1 um of each other: ranked by
- * the estimate, the lookup took the wrong one for the closest point and the gap jumped
- * by 2.5 um within 1 um of lateral shift); NAN where the wheel is not over x_j. */
-static void samples_all(const struct roll_at *a, double *G)
+/* Its ds derivatives. */
+static void exact_slopes(const struct roll_at *a, size_t j, struct exact_sample *e)
 {
-    const struct contact_roll *r = a->r;
-    const struct contact_roll_sample *n0 = &r->node[a->i * r->nx], *n1 = n0 + r->nx;
-    double p = a->dphi;
-    for (size_t j = 0; j < r->nx; j++)
-        G[j] = along_ds(a, a->b, n0[j].g + p * n0[j].a, n0[j].gs + p * n0[j].as, n1[j].g + p * n1[j].a,
-                        n1[j].gs + p * n1[j].as);
+    const struct contact_roll_sample *n0 = &a->r->node[a->i * a->r->nx + j], *n1 = n0 + a->r->nx;
+    double h = a->r->ds_step_m, p = a->dphi;
+    double gs = along_ds(a->dbh, n0->g, n0->gs, n1->g, n1->gs) / h;
+    double gxs = along_ds(a->dbh, n0->gx, n0->gxs, n1->gx, n1->gxs) / h;
+    double as = along_ds(a->dbh, n0->a, n0->as, n1->a, n1->as) / h;
+    double axs = along_ds(a->dbh, n0->ax, n0->axs, n1->ax, n1->axs) / h;
+    e->Gs = a->on_ds * (gs + p * as);
+    e->Gxs = a->on_ds * (gxs + p * axs);
+}
+
+/* The exact sample j, its ds derivatives too when full (the searches need them at the
+ * extremum only); returns 0 where the wheel is not over x_j at either node. */
+static int exact_at(const struct roll_at *a, size_t j, int full, struct exact_sample *e)
+{
+    struct roll_memo *m = a->memo;
+    size_t k = j % ROLL_MEMO;
+    if (m->j[k] != j) {
+        m->j[k] = j;
+        m->over[k] = exact_values(a, j, &m->e[k]);
+        m->full[k] = 0;
+    }
+    if (full && m->over[k] && !m->full[k]) {
+        exact_slopes(a, j, &m->e[k]);
+        m->full[k] = 1;
+    }
+    *e = m->e[k];
+    return m->over[k];
 }
 
 /* A stationary point of the cubic in x on [x_j, x_j+1] from its end samples e0, e1: a
@@ -257,7 +288,7 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
     const struct contact_roll *r = a->r;
     struct exact_sample e0, e1;
     memset(sp, 0, sizeof *sp);
-    if (!exact_at(a, j, &e0)) {
+    if (!exact_at(a, j, 0, &e0)) {
         sp->G = NAN;
         return;
     }
@@ -266,13 +297,15 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
         if ((dir < 0 && j == 0) || (dir > 0 && j + 1 >= r->nx))
             break;
         size_t k = dir > 0 ? j + 1 : j - 1;
-        if (!exact_at(a, k, &e1))
+        if (!exact_at(a, k, 0, &e1))
             break;
         const struct exact_sample *lo = dir > 0 ? &e0 : &e1, *hi = dir > 0 ? &e1 : &e0;
         size_t jl = dir > 0 ? j : k;
         double t, h = r->x[jl + 1] - r->x[jl];
         if (stationary(lo, hi, h, sense, &t)) {
-            cubic_at(lo, hi, h, t, sp);
+            exact_at(a, jl, 1, &e0);
+            exact_at(a, jl + 1, 1, &e1);
+            cubic_at(&e0, &e1, h, t, sp);
             sp->j = jl;
             sp->t = t;
             sp->x = r->x[jl] + t * h;
@@ -284,6 +317,7 @@ static void local_extremum(const struct roll_at *a, size_t j, int sense, struct 
         j = k;
         e0 = e1;
     }
+    exact_at(a, j, 1, &e0);
     sp->G = e0.G;
     sp->Gs = e0.Gs;
     sp->Gp = e0.A;
@@ -315,20 +349,21 @@ static void point_of(const struct roll_at *a, const struct stat_point *sp, struc
     slope[0] = s;
     slope[1] = s_x * dx_ds;
     slope[2] = s_x * dx_dp;
-    memset(pt, 0, sizeof *pt);
-    pt->gap0_m = sp->G;
-    pt->dgap0_dds = sp->Gs;
-    pt->dgap0_ddphi = sp->Gp;
-    pt->angle_rad = atan(s);
-    pt->cos_angle = 1.0 / sqrt(q);
-    pt->dangle_dds = s_x / q * dx_ds;
-    pt->dcos_dds = -s / (q * sqrt(q)) * s_x * dx_ds;
-    pt->dcos_ddphi = -s / (q * sqrt(q)) * s_x * dx_dp;
-    pt->x_m = sp->x;
-    pt->z_m = zr;
     double cc = cos(r->cant_rad), sn = sin(r->cant_rad);
-    pt->s_rail_m = cc * sp->x + sn * zr;
-    pt->z_rail_m = -sn * sp->x + cc * zr;
+    *pt = (struct contact_point){
+        .gap0_m = sp->G,
+        .dgap0_dds = sp->Gs,
+        .dgap0_ddphi = sp->Gp,
+        .angle_rad = atan(s),
+        .cos_angle = 1.0 / sqrt(q),
+        .dangle_dds = s_x / q * dx_ds,
+        .dcos_dds = -s / (q * sqrt(q)) * s_x * dx_ds,
+        .dcos_ddphi = -s / (q * sqrt(q)) * s_x * dx_dp,
+        .x_m = sp->x,
+        .z_m = zr,
+        .s_rail_m = cc * sp->x + sn * zr,
+        .z_rail_m = -sn * sp->x + cc * zr,
+    };
     /* the turned wheel's point (uw, zw) back in the wheel's frame: its rolling radius */
     double uw = sp->x - r->offset_m - a->ds, zw = sp->G + zr;
     pt->radius_m = r->radius_m - (-sin(a->dphi) * uw + cos(a->dphi) * zw);
@@ -404,16 +439,19 @@ static void deepest_near(const struct roll_at *a, struct stat_point *sp)
     size_t from = sp->j > CONTACT_ROLL_NEAR ? sp->j - CONTACT_ROLL_NEAR : 0;
     size_t to = sp->j + CONTACT_ROLL_NEAR + 1 < r->nx ? sp->j + CONTACT_ROLL_NEAR : r->nx - 1;
     struct exact_sample e0, e1;
-    int have = exact_at(a, from, &e0);
+    int have = exact_at(a, from, 0, &e0);
     for (size_t k = from; k < to; k++) {
-        int next = exact_at(a, k + 1, &e1);
+        int next = exact_at(a, k + 1, 0, &e1);
         double t;
         /* only a bracketed minimum (slope - to +): a cubic with steep end slopes of one
          * sign can dip far below both samples, which no profile does */
         if (have && next && k != sp->j && e0.Gx < 0 && e1.Gx > 0 &&
             stationary(&e0, &e1, r->x[k + 1] - r->x[k], 1, &t)) {
             struct stat_point c = {0};
-            cubic_at(&e0, &e1, r->x[k + 1] - r->x[k], t, &c);
+            struct exact_sample f0, f1;
+            exact_at(a, k, 1, &f0);
+            exact_at(a, k + 1, 1, &f1);
+            cubic_at(&f0, &f1, r->x[k + 1] - r->x[k], t, &c);
             if (c.G < sp->G) {
                 c.j = k;
                 c.t = t;
@@ -427,51 +465,15 @@ static void deepest_near(const struct roll_at *a, struct stat_point *sp)
     }
 }
 
-/* The valleys of the samples: every interior local minimum and the global minimum
- * (which may lie at an edge), at most CONTACT_ROLL_MAX_VALLEYS of the lowest, in *j; returns
- * how many. */
-#define CONTACT_ROLL_MAX_VALLEYS 8
-static size_t sample_valleys(const double *G, size_t nx, size_t *j)
-{
-    size_t n = 0, m = nx;
-    for (size_t k = 0; k < nx; k++) {
-        if (isnan(G[k]))
-            continue;
-        if (m == nx || G[k] < G[m])
-            m = k;
-        int left = k > 0 && !isnan(G[k - 1]), right = k + 1 < nx && !isnan(G[k + 1]);
-        if (!(left && right && G[k] < G[k - 1] && G[k] <= G[k + 1]))
-            continue;
-        if (n == CONTACT_ROLL_MAX_VALLEYS && G[j[n - 1]] <= G[k])
-            continue;                  /* full, and no lower than the highest kept */
-        size_t at = n < CONTACT_ROLL_MAX_VALLEYS ? n++ : n - 1;
-        j[at] = k;
-        for (size_t i = at; i > 0 && G[j[i]] < G[j[i - 1]]; i--) {
-            size_t t = j[i];
-            j[i] = j[i - 1];
-            j[i - 1] = t;
-        }
-    }
-    if (m == nx)
-        return 0;
-    for (size_t i = 0; i < n; i++)
-        if (j[i] == m)
-            return n;
-    if (n == CONTACT_ROLL_MAX_VALLEYS)
-        n--;
-    j[n++] = m;
-    return n;
-}
-
 /* The main point: the lowest exact minimum of the valleys; the second: the lowest other
  * (more than two samples away), with the highest sample between them as the start of the
  * ridge's search (*jr). A sample's rank is not its valley's: the cubic between samples
  * dips up to step^2 |G''| / 8 (2 um on the flange root) below them. */
-static int exact_valleys(const struct roll_at *a, const double *G, struct stat_point *p1,
+static int exact_valleys(const struct roll_at *a, struct contact_roll_scan *scan, struct stat_point *p1,
                          struct stat_point *p2, size_t *jr)
 {
     const struct contact_roll *r = a->r;
-    size_t j[CONTACT_ROLL_MAX_VALLEYS], n = sample_valleys(G, r->nx, j), best = n, next = n;
+    size_t j[CONTACT_ROLL_MAX_VALLEYS], n = contact_roll_scan_valleys(scan, j), best = n, next = n;
     struct stat_point v[CONTACT_ROLL_MAX_VALLEYS];
     for (size_t i = 0; i < n; i++) {
         local_extremum(a, j[i], 1, &v[i]);
@@ -491,31 +493,45 @@ static int exact_valleys(const struct roll_at *a, const double *G, struct stat_p
         return 1;
     *p2 = v[next];
     size_t lo = p1->j < p2->j ? p1->j : p2->j, hi = p1->j < p2->j ? p2->j : p1->j;
-    for (size_t k = lo + 1; k < hi; k++)
-        if (!isnan(G[k]) && (*jr == r->nx || G[k] > G[*jr]))
-            *jr = k;
+    *jr = contact_roll_scan_ridge(scan, lo, hi);
     return *jr < r->nx ? 2 : 1;
+}
+
+/* The lookup's state at (ds, dphi): every field set (no zeroing: the lookup is called at
+ * every right-hand side); *cds set when ds lies outside the nodes. */
+static void roll_at_start(struct roll_at *a, const struct contact_roll *r, double ds_m, double dphi_rad,
+                          struct roll_memo *memo, int *cds)
+{
+    double fu;
+    a->r = r;
+    a->dphi = isfinite(dphi_rad) ? dphi_rad : 0.0;
+    a->i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, cds);
+    a->ds = r->ds_min_m + ((double)a->i + fu) * r->ds_step_m;
+    a->on_ds = *cds ? 0.0 : 1.0;
+    a->fu = fu;
+    profile_hermite_basis(fu, a->b, a->db);
+    for (int k = 0; k < 4; k++) {
+        a->bh[k] = k % 2 ? a->b[k] * r->ds_step_m : a->b[k];
+        a->dbh[k] = k % 2 ? a->db[k] * r->ds_step_m : a->db[k];
+    }
+    for (int k = 0; k < ROLL_MEMO; k++)
+        memo->j[k] = SIZE_MAX;
+    a->memo = memo;
 }
 
 int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
                         double dphi_rad, struct contact_geometry *g)
 {
     int cds = 0;
-    double fu, G[CONTACT_ROLL_MAX_SAMPLES];
-    struct roll_at a = {.r = r, .dphi = isfinite(dphi_rad) ? dphi_rad : 0.0};
-    a.i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, &cds);
-    a.ds = r->ds_min_m + ((double)a.i + fu) * r->ds_step_m;
-    a.on_ds = cds ? 0.0 : 1.0;
-    a.fu = fu;
-    profile_hermite_basis(fu, a.b, a.db);
-    samples_all(&a, G);
+    struct contact_roll_scan scan;
+    struct roll_memo memo;
+    struct roll_at a;
+    roll_at_start(&a, r, ds_m, dphi_rad, &memo, &cds);
+    contact_roll_scan_start(&scan, r, a.i, a.b, a.dphi);
     struct contact_point m, sec;
     struct stat_point p1 = {0}, p2 = {0}, ridge;
     size_t jr = 0;
-    memset(g, 0, sizeof *g);
-    contact_point_none(&sec);
-    contact_point_none(&m);
-    int found = exact_valleys(&a, G, &p1, &p2, &jr);
+    int found = exact_valleys(&a, &scan, &p1, &p2, &jr), two = 0;
     if (found) {
         double sl1[3], sl2[3];
         point_of(&a, &p1, &m, sl1);
@@ -528,9 +544,17 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
                 lo = m;
                 hi = c2;
                 choose(&lo, &hi, sl1, sl2, &ridge, flange_zone_rad, &m, &sec);
+                two = 1;
             }
         }
+    } else {
+        contact_point_none(&m);
     }
+    if (!two)
+        contact_point_none(&sec);
+    /* every field of *g set (the nodes are the tables' only) */
+    g->node_main = (struct contact_node){0};
+    g->node_second = (struct contact_node){0};
     contact_point_set_main(g, &m);
     g->second = sec;
     contact_point_classify(&m, &sec, flange_zone_rad, &g->tread, &g->flange);
