@@ -42,6 +42,14 @@ int irregularity_spectrum_read(struct irregularity_spectrum *s, const struct kvf
         (rc = read_positive(kv, "sample_spacing_m", &s->dx_m)) < 0 ||
         (rc = read_positive(kv, "track_length_m", &s->length_m)) < 0)
         return rc;
+    const char *peak = NULL;
+    if ((rc = kvfile_get_string(kv, "sample_peak_mm", &peak, 1)) < 0)
+        return rc;
+    char *end = NULL;
+    s->peak_m = strcmp(peak, "none") ? 1e-3 * strtod(peak, &end) : NAN;
+    if (end && (*end || !(s->peak_m > 0)))
+        return error_input(kv->path, kvfile_find(kv, "sample_peak_mm")->line,
+                           "sample_peak_mm = '%s': expected a length > 0 (mm) or none", peak);
     if (!(s->lambda_max_m > s->lambda_min_m) || !(s->lambda_min_m >= 2 * s->dx_m))
         return error_input(kv->path, kvfile_find(kv, "wavelength_min_m")->line,
                            "need 2 sample_spacing_m <= wavelength_min_m < wavelength_max_m");

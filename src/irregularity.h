@@ -39,6 +39,8 @@ struct irregularity_spectrum {
     double lambda_min_m, lambda_max_m;      /* wavelength band */
     double dx_m, length_m;                  /* sample spacing and the length to cover */
     double scale;                           /* amplitude factor (1; 0 = smooth track) */
+    double peak_m;                          /* sample_peak_mm: each kind scaled to this
+                                               largest |amplitude|; NAN: none */
     int enabled[IRREGULARITY_KINDS];        /* which kinds to generate */
 };
 

@@ -11,8 +11,9 @@
  *   irregularity_params  spectrum (default models/irregularity-class6.params)
  *   irregularity         on | off (default on in A and B, off in C)
  *   irregularity_scale   factor on the sample's amplitudes (default 1)
- *   irregularity_peak_mm scale each kind's sample to this largest |amplitude| instead
- *                        (the paper's +-4 mm; default: the spectrum's own amplitudes)
+ *   irregularity_peak_mm scale each kind's sample to this largest |amplitude| (mm), or
+ *                        none: the spectrum's own amplitudes (default: the spectrum
+ *                        file's sample_peak_mm, the paper's +-4 mm in class 6)
  *   irregularity_ramp_m  fade-in length of the irregularity (default 20 m)
  *   track_length_m       run length when duration_s is not given (B without record)
  *   track                rigid | lumped | fe (default: the params file's; fe:
@@ -84,7 +85,8 @@ struct run3d {
 struct keys3d {
     const char *integrator, *params, *irr_params;
     double rtol, atol, dt_s, sample_dt_s, history_dt_s, irr_scale, irr_ramp_m, track_length_m;
-    double initial_lateral_m, irr_peak_mm;
+    double initial_lateral_m, irr_peak_mm;   /* NAN with irr_peak_given: none */
+    int irr_peak_given;
     int irregularity, earthquake, events;
     long max_order;     /* 0: the track's default (MAX_ORDER_DEFAULT, or CVODE's 5 on fe) */
     struct model3d_options opt;
@@ -298,6 +300,19 @@ static int sample3d(double t, const double *y, void *user)
 #define RAIL_ATOL_FACTOR 10.0
 #define SPIN_ATOL_FACTOR 10.0
 
+/* irregularity_peak_mm: a length > 0 (mm) or none; absent: the spectrum file's. */
+static int peak_key(struct kvfile *kv, struct keys3d *k)
+{
+    const char *v = NULL;
+    int rc = kvfile_get_string(kv, "irregularity_peak_mm", &v, 0);
+    if (rc < 0 || !v)
+        return rc < 0 ? rc : RQ_OK;
+    k->irr_peak_given = 1;
+    if (!strcmp(v, "none"))
+        return RQ_OK;
+    return solver_keys_positive(kv, "irregularity_peak_mm", &k->irr_peak_mm);
+}
+
 static int read_keys(struct job *job, struct keys3d *k)
 {
     struct kvfile *kv = &job->keys;
@@ -335,7 +350,7 @@ static int read_keys(struct job *job, struct keys3d *k)
         (rc = solver_keys_positive(kv, "track_length_m", &k->track_length_m)) < 0 ||
         (rc = kvfile_get_double(kv, "irregularity_scale", &k->irr_scale, 0)) < 0 ||
         (rc = kvfile_get_double(kv, "irregularity_ramp_m", &k->irr_ramp_m, 0)) < 0 ||
-        (rc = solver_keys_positive(kv, "irregularity_peak_mm", &k->irr_peak_mm)) < 0 ||
+        (rc = peak_key(kv, k)) < 0 ||
         (rc = kvfile_get_double(kv, "initial_lateral_m", &k->initial_lateral_m, 0)) < 0 ||
         (rc = solver_keys_switch(kv, "irregularity", &k->irregularity)) < 0 ||
         (rc = solver_keys_switch(kv, "creep", &k->opt.creep)) < 0 ||
@@ -542,8 +557,9 @@ static int load_irregularity(const struct keys3d *k, long seed, struct irregular
     spec.scale = k->irr_scale;
     if ((rc = irregularity_generate(irr, &spec, (uint64_t)seed)) < 0)
         return rc;
-    if (!isnan(k->irr_peak_mm))
-        irregularity_scale_peak(irr, k->irr_peak_mm * 1e-3 * k->irr_scale);
+    double peak_m = k->irr_peak_given ? k->irr_peak_mm * 1e-3 : spec.peak_m;
+    if (!isnan(peak_m))
+        irregularity_scale_peak(irr, peak_m * k->irr_scale);
     return RQ_OK;
 }
 

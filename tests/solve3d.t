@@ -19,6 +19,19 @@ check "the 2 m running mean ($m2) is below the raw peak ($qp)" awk -v a="$m2" -v
 rq solve model=3d state=B speed_kmh=300 duration_s=1 >"$RQ_TMP/b2.csv" 2>"$RQ_TMP/err"
 rq solve model=3d state=B speed_kmh=300 duration_s=1 seed=4 >"$RQ_TMP/b3.csv" 2>>"$RQ_TMP/err"
 check "another seed, another irregular track" test "$(col max_qp "$RQ_TMP/b2.csv")" != "$(col max_qp "$RQ_TMP/b3.csv")"
+# the class-6 sample at the paper's +-4 mm by default (sample_peak_mm of the spectrum
+# file); none gives the spectrum's own sample (peaks ~9 mm); a bad value names FILE:LINE
+rq solve --reproducible model=3d state=B speed_kmh=100 seed=3 duration_s=1 >"$RQ_TMP/p0.csv" 2>"$RQ_TMP/err"
+rq solve --reproducible model=3d state=B speed_kmh=100 seed=3 duration_s=1 irregularity_peak_mm=4 >"$RQ_TMP/p4.csv" 2>>"$RQ_TMP/err"
+rq solve --reproducible model=3d state=B speed_kmh=100 seed=3 duration_s=1 irregularity_peak_mm=none >"$RQ_TMP/pn.csv" 2>>"$RQ_TMP/err"
+check "the default irregularity is the one scaled to 4 mm (max Q/P $(col max_qp "$RQ_TMP/p0.csv"))" \
+    test "$(col max_qp "$RQ_TMP/p0.csv")" = "$(col max_qp "$RQ_TMP/p4.csv")"
+check "... and irregularity_peak_mm=none the larger unscaled sample ($(col max_rel_lat_mm "$RQ_TMP/pn.csv") mm against $(col max_rel_lat_mm "$RQ_TMP/p0.csv"))" \
+    awk -v a="$(col max_rel_lat_mm "$RQ_TMP/pn.csv")" -v b="$(col max_rel_lat_mm "$RQ_TMP/p0.csv")" 'BEGIN { exit !(a > 1.2 * b) }'
+sed 's/^sample_peak_mm = 4/sample_peak_mm = -4/' models/irregularity-class6.params >"$RQ_TMP/irr.params"
+rq solve model=3d state=B speed_kmh=100 duration_s=1 irregularity_params="$RQ_TMP/irr.params" >/dev/null 2>"$RQ_TMP/err"
+check "sample_peak_mm = -4 is bad input (exit 2)" test $? -eq 2
+check "... naming FILE:LINE" grep -q "irr.params:[0-9]*: .*sample_peak_mm" "$RQ_TMP/err"
 rq solve model=3d state=A speed_kmh=300 >/dev/null 2>"$RQ_TMP/err"
 check "State A without a record is bad input (exit 2)" test $? -eq 2
 rq solve model=3d state=B speed_kmh=300 duration_s=1 track=flexible >/dev/null 2>"$RQ_TMP/err"
@@ -47,13 +60,20 @@ check "... saying it diverged" grep -q "diverged" "$RQ_TMP/err"
 check "... and writes no derailed row" sh -c "! grep -q derailed '$RQ_TMP/z.csv'"
 # BDF order (max_order): at order 5 the rigid track's lightly damped contact modes ring,
 # and a quasi-static base motion (one cycle at 0.02 Hz, 0.05 g) gave dP/P 0.1368 against
-# the lumped track's 0.1239 (the rails' flexibility moves it by 0.04 %); order 2, the
-# default on both tracks, gives 0.1239 on both. A limit outside 1 ... 5 is bad input.
+# 0.1239 at order 2, the default, and under the exact relative roll too (0.1239 at both;
+# only the wheelset rolls on the rigid track). On the lumped track the rails roll with
+# the load and move the contact toward the gauge shoulder: 0.1283, the 2D model's (same
+# rail, same geometry). A limit outside 1 ... 5 is bad input.
 rq solve model=3d state=C track=rigid record=sine:1:0.02 pga_g=0.05 >"$RQ_TMP/rigid.csv" 2>"$RQ_TMP/err"
+rq solve model=3d state=C track=rigid record=sine:1:0.02 pga_g=0.05 relative_roll=exact >"$RQ_TMP/rigid_ex.csv" 2>>"$RQ_TMP/err"
 rq solve model=3d state=C track=lumped record=sine:1:0.02 pga_g=0.05 >"$RQ_TMP/lumped.csv" 2>>"$RQ_TMP/err"
-ur=$(col max_unloading "$RQ_TMP/rigid.csv") ul=$(col max_unloading "$RQ_TMP/lumped.csv")
-check "quasi-static: dP/P on the rigid track is the lumped track's within 0.5 % ($ur, $ul)" \
-    awk -v a="$ur" -v b="$ul" 'BEGIN { d = a - b; exit !(b + 0 > 0.1 && d < 0.005 * b && -d < 0.005 * b) }'
+rq solve model=2d record=sine:1:0.02 pga_g=0.05 >"$RQ_TMP/two.csv" 2>>"$RQ_TMP/err"
+ur=$(col max_unloading "$RQ_TMP/rigid.csv") ue=$(col max_unloading "$RQ_TMP/rigid_ex.csv")
+ul=$(col max_unloading "$RQ_TMP/lumped.csv") u2=$(col max_unloading "$RQ_TMP/two.csv")
+check "quasi-static, rigid track: dP/P $ur, under the exact roll $ue, both 0.1239 within 0.5 % (0.1368 at order 5)" \
+    awk -v a="$ur" -v b="$ue" 'BEGIN { exit !(a > 0.1233 && a < 0.1245 && b > 0.1233 && b < 0.1245) }'
+check "quasi-static, lumped track: dP/P $ul, the 2D model's $u2 within 0.5 %" \
+    awk -v a="$ul" -v b="$u2" 'BEGIN { d = a - b; exit !(b + 0 > 0.1 && d < 0.005 * b && -d < 0.005 * b) }'
 rq solve model=3d state=C record=sine:1:1 pga_g=0.05 max_order=6 >/dev/null 2>"$RQ_TMP/err"
 check "max_order=6 is bad input (exit 2)" test $? -eq 2
 check "... and the message names the key" grep -q "max_order = 6" "$RQ_TMP/err"
