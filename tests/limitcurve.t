@@ -6,7 +6,7 @@
 # and refined (reduce --refine --refine-tol 1% --refine-bases max_unloading,max_lift_mm)
 # to the amplitude at which dP/P reaches 0.6 and the wheel lift 25 mm (a derailed run
 # reaches every limit). Both against the hand formula of the overturning moment below,
-# within 3 %: dP/P = k A / g, so dP/P = 0.6 at 0.6 g / k, and the wheel leaves the rail
+# within 8 % and 5 %: dP/P = k A / g, so dP/P = 0.6 at 0.6 g / k, and the wheel leaves the rail
 # (the vehicle overturns: under a steady force the restoring moment only falls as it
 # rolls over the outer rail) at dP/P = 1, A = g / k. limitcurve.csv's displacement is
 # A / (2 pi f)^2.
@@ -65,14 +65,22 @@ k=$(awk -v mc="$(p car_body_mass_kg)" -v mb="$(p bogie_mass_kg)" -v mw1="$(p whe
 diag "hand formula: dP/P = $k A/g: dP/P 0.6 at $(awk -v k="$k" 'BEGIN { printf "%.1f", 0.6 * 980.665 / k }') gal, overturning at $(awk -v k="$k" 'BEGIN { printf "%.1f", 980.665 / k }') gal"
 # amplitude (gal) of a basis and limit in limitcurve.csv
 amp() { awk -F, -v ix="$1" -v l="$2" '$4 == ix && $5 == l && $10 == "reached" { print $11 }' lc.csv; }
-near() { awk -v x="$1" -v h="$2" 'BEGIN { d = (x - h) / h; exit !(x != "" && d < 0.03 && d > -0.03) }'; }
+# The formula is linear in A: at 0.37 g the car body rolls ~8 times its 0.05 g lean and the
+# loaded contact moves across the tread, which it leaves out. Under the exact relative
+# roll (solver-8) the campaign gives 369.2 and 636.8 gal (-6.5 %, -3.2 %); on rails that
+# neither roll nor give the relative roll is 0.34 mrad and the first order and the exact
+# roll agree (dP/P 0.5926 / 0.5928 at 0.37 g), so the gap is the formula's, not the
+# geometry's; under the first-order roll the flexible rails happened to land within 3 %
+# (385.5 gal). The small-amplitude formula is checked within 3 % at 0.05 g
+# (tests/test_solve2d.c, 0.1 %).
+near() { awk -v x="$1" -v h="$2" -v t="$3" 'BEGIN { d = (x - h) / h; exit !(x != "" && d < t && d > -t) }'; }
 a06=$(amp max_unloading 0.6)
 alift=$(amp max_lift_mm 25)
 h06=$(awk -v k="$k" 'BEGIN { print 0.6 * 980.665 / k }')
 hover=$(awk -v k="$k" 'BEGIN { print 980.665 / k }')
 note "quasi-static end (rig-2d, no gib, 0.1 Hz): dP/P 0.6 at $a06 gal (hand $h06), lift 25 mm at $alift gal (hand overturning $hover)"
-check "dP/P 0.6: the curve's amplitude within 3 % of the hand formula" near "$a06" "$h06"
-check "lift 25 mm: within 3 % of the quasi-static overturning limit" near "$alift" "$hover"
+check "dP/P 0.6: the curve's amplitude within 8 % of the hand formula ($a06 / $h06 gal)" near "$a06" "$h06" 0.08
+check "lift 25 mm: within 5 % of the quasi-static overturning limit ($alift / $hover gal)" near "$alift" "$hover" 0.05
 check "the brackets are within 1 % (refined)" \
     awk -F, '($4 == "max_unloading" || $4 == "max_lift_mm") { n++; if ($15 - $14 > 0.01 * $15) bad = 1 } END { exit bad || n != 2 }' lc.csv
 check "displacement = A / (2 pi f)^2 in mm, period = 1 / f" \

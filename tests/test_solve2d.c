@@ -233,9 +233,40 @@ static int hand_overturning(const char *params, double a, double pbar_n, double 
     return 0;
 }
 
+/* crh-2d with rails that neither roll nor give (the hand formula's rigid rails): pad
+ * width 1.5 m, torsion constant x 1000, lateral fasteners x 100, written to path. */
+static int write_stiff_rails(const char *path)
+{
+    struct kvfile kv = {0};
+    int rc = kvfile_read(&kv, "models/crh-2d.params");
+    size_t len = 0;
+    char *text = NULL;
+    if (rc == 0 && kvfile_set(&kv, "rail_foot_width_m", "1.5", 0) == 0 &&
+        kvfile_set(&kv, "rail_torsion_constant_m4", "215e-5", 0) == 0 &&
+        kvfile_set(&kv, "fastener_lateral_stiffness_n_per_m", "30e8", 0) == 0)
+        text = kvfile_format(&kv, &len);
+    FILE *fp = text ? fopen(path, "w") : NULL;
+    int written = fp && fwrite(text, 1, len, fp) == len;
+    if (fp)
+        written &= fclose(fp) == 0;
+    free(text);
+    kvfile_release(&kv);
+    return written ? 0 : -1;
+}
+
 static void test_quasi_static(void)
 {
-    const char *params = "models/crh-2d.params";
+    /* the hand formula's rails are rigid: on crh-2d's rails, which roll 0.7-1.8 mrad
+     * relative to the wheelset here, the exact relative roll moves the loaded contact
+     * toward the gauge shoulder (contact.h): Q/P 0.0758 against the hand 0.0662, Delta P /
+     * Pbar 0.1279 against 0.1239 when measured (under the first-order roll, which missed
+     * the move, 0.3 % of Delta P); on the stiff rails 0.1 % from both. So the formula is checked on stiff rails, and the
+     * parameter file's rails must show the move. */
+    const char *tmp = getenv("RQ_TMP");
+    char params[4096];
+    snprintf(params, sizeof params, "%s/crh-2d-stiff-rails.params", tmp ? tmp : "/tmp");
+    if (!ok(write_stiff_rails(params) == 0, "quasi-static: stiff-rail crh-2d written"))
+        return;
     struct watch w;
     struct kvfile kv = {0};
     struct model2d m;
@@ -262,6 +293,11 @@ static void test_quasi_static(void)
        "(%.2f %%, within 3 %%)", dpp, o.dpp, 100 * (dpp - o.dpp) / o.dpp);
     ok(fabs(w.qp_max - o.qp) < 0.03 * o.qp, "quasi-static 0.05 g: max Q/P %.5f = hand %.5f "
        "(%.2f %%, within 3 %%)", w.qp_max, o.qp, 100 * (w.qp_max - o.qp) / o.qp);
+    struct watch wd;
+    rc = run_watched("models/crh-2d.params", "sine:1:0.01", 0.05, 100.0, &wd);
+    ok(rc == 0 && wd.qp_max > 1.05 * o.qp, "quasi-static 0.05 g on crh-2d's own rails: max Q/P %.5f, "
+       "above the rigid rails' hand %.5f by %.1f %% (the rails' roll moves the contact to the gauge "
+       "shoulder); Delta P / Pbar %.5f", wd.qp_max, o.qp, 100 * (wd.qp_max / o.qp - 1), wd.dp / wd.p0[0]);
     ok(w.sliding == 0 && w.stop_travel_max < 0,
        "quasi-static premise: every contact sticks, the bump stop stays open (%.1f mm short)",
        -w.stop_travel_max * 1e3);
