@@ -22,14 +22,14 @@ void contact_roll_release(struct contact_roll *r)
 }
 
 /* The wheel's height and its first three derivatives at u (central differences of the
- * slope of profile.c's C1 cubic for the higher two). */
-static void wheel_at(const struct profile *w, double u, double d[4])
+ * slope of profile.c's C1 cubic for the higher two), by a walk along the wheel: the
+ * nodes' u rise along the rail, and each node's start near the last one's. */
+static void wheel_at(struct profile_walk *w, double u, double d[4])
 {
     const double e = 1e-5;
-    double sp, sm;
-    d[0] = profile_height(w, u, &d[1]);
-    profile_height(w, u + e, &sp);
-    profile_height(w, u - e, &sm);
+    double sm = profile_walk_slope(w, u - e);
+    d[0] = profile_walk_height(w, u, &d[1]);
+    double sp = profile_walk_slope(w, u + e);
     d[2] = (sp - sm) / (2 * e);
     d[3] = (sp - 2 * d[1] + sm) / (e * e);
 }
@@ -101,6 +101,12 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
     for (size_t j = 0; j < nx; j++)
         r->z_rail[j] = profile_height(rail_canted, r->x[j], &r->slope_rail[j]);
     double u_lo = wheel->s_m[0], u_hi = wheel->s_m[wheel->n - 1];
+    struct profile_walk walk;
+    int rc = profile_walk_start(&walk, wheel);
+    if (rc != RQ_OK) {
+        contact_roll_release(r);
+        return rc;
+    }
     for (size_t i = 0; i < t->n_ds; i++) {
         double shift = r->offset_m + t->ds_min_m + (double)i * t->ds_step_m;
         for (size_t j = 0; j < nx; j++) {
@@ -111,11 +117,12 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
                 n->g = NAN;
                 continue;
             }
-            wheel_at(wheel, u, w);
+            wheel_at(&walk, u, w);
             node_sample(w, u, r->z_rail[j], r->slope_rail[j], n);
         }
     }
-    int rc = contact_roll_scan_build(r);
+    profile_walk_release(&walk);
+    rc = contact_roll_scan_build(r);
     if (rc != RQ_OK)
         contact_roll_release(r);
     return rc;

@@ -238,7 +238,9 @@ double profile_node_slope(const double *s, const double *z, size_t n, size_t i)
     return d;
 }
 
-void profile_hermite_basis(double u, double b[4], double db[4])
+/* profile_hermite_basis, inline in the evaluations below (the gap profiles take
+ * ~930,000 of them). */
+static inline void hermite_basis(double u, double b[4], double db[4])
 {
     double u2 = u * u, u3 = u2 * u;
     b[0] = 2 * u3 - 3 * u2 + 1;     /* value at 0 */
@@ -253,16 +255,43 @@ void profile_hermite_basis(double u, double b[4], double db[4])
     }
 }
 
+void profile_hermite_basis(double u, double b[4], double db[4])
+{
+    hermite_basis(u, b, db);
+}
+
+/* The height (and slope) at s_m beyond an end e (0 or n - 1), the end's slope d
+ * extended. */
+static double end_height(const struct profile *p, size_t e, double d, double s_m, double *slope)
+{
+    if (slope)
+        *slope = d;
+    return p->z_m[e] + d * (s_m - p->s_m[e]);
+}
+
+/* The cubic of segment [lo, lo + 1] at s_m, its node slopes d0, d1: the one evaluation
+ * of profile_height and profile_walk_height, so the two agree bit for bit. */
+static inline double segment_height(const struct profile *p, size_t lo, double d0, double d1,
+                                    double s_m, double *slope)
+{
+    size_t hi = lo + 1;
+    double hs = p->s_m[hi] - p->s_m[lo], u = (s_m - p->s_m[lo]) / hs;
+    double m0 = d0 * hs, m1 = d1 * hs;
+    double b[4], db[4];
+    hermite_basis(u, b, db);
+    if (slope)
+        *slope = (db[0] * p->z_m[lo] + db[1] * m0 + db[2] * p->z_m[hi] + db[3] * m1) / hs;
+    return b[0] * p->z_m[lo] + b[1] * m0 + b[2] * p->z_m[hi] + b[3] * m1;
+}
+
 double profile_height(const struct profile *p, double s_m, double *slope)
 {
     size_t n = p->n;
     if (s_m <= p->s_m[0] || s_m >= p->s_m[n - 1]) {
         size_t e = s_m <= p->s_m[0] ? 0 : n - 1;
-        double d = profile_node_slope(p->s_m, p->z_m, n, e);
-        if (slope)
-            *slope = d;
-        return p->z_m[e] + d * (s_m - p->s_m[e]);
+        return end_height(p, e, profile_node_slope(p->s_m, p->z_m, n, e), s_m, slope);
     }
+    /* the segment with s[lo] <= s_m < s[lo + 1] */
     size_t lo = 0, hi = n - 1;
     while (hi - lo > 1) {
         size_t mid = lo + (hi - lo) / 2;
@@ -271,12 +300,69 @@ double profile_height(const struct profile *p, double s_m, double *slope)
         else
             hi = mid;
     }
-    double hs = p->s_m[hi] - p->s_m[lo], u = (s_m - p->s_m[lo]) / hs;
-    double m0 = profile_node_slope(p->s_m, p->z_m, n, lo) * hs;
-    double m1 = profile_node_slope(p->s_m, p->z_m, n, hi) * hs;
-    double b[4], db[4];
-    profile_hermite_basis(u, b, db);
-    if (slope)
-        *slope = (db[0] * p->z_m[lo] + db[1] * m0 + db[2] * p->z_m[hi] + db[3] * m1) / hs;
-    return b[0] * p->z_m[lo] + b[1] * m0 + b[2] * p->z_m[hi] + b[3] * m1;
+    return segment_height(p, lo, profile_node_slope(p->s_m, p->z_m, n, lo),
+                          profile_node_slope(p->s_m, p->z_m, n, hi), s_m, slope);
+}
+
+/* ---- the walk: profile_height at many nearby abscissae ------------------------- */
+
+int profile_walk_start(struct profile_walk *w, const struct profile *p)
+{
+    memset(w, 0, sizeof *w);
+    w->slope = malloc(p->n * sizeof *w->slope);
+    if (!w->slope)
+        return error_run("out of memory for the node slopes of profile %s", p->name ? p->name : "");
+    for (size_t i = 0; i < p->n; i++)
+        w->slope[i] = profile_node_slope(p->s_m, p->z_m, p->n, i);
+    w->p = p;
+    return RQ_OK;
+}
+
+/* profile_height's segment of s_m, s[lo] <= s_m < s[lo + 1], walked to from the last
+ * one (lo stays within [0, n - 2]: s[0] < s_m < s[n - 1]); or an end, n - 1 beyond the
+ * last node (*end set). */
+static inline size_t walk_segment(struct profile_walk *w, double s_m, int *end)
+{
+    const struct profile *p = w->p;
+    size_t n = p->n, lo = w->lo;
+    *end = s_m <= p->s_m[0] || s_m >= p->s_m[n - 1];
+    if (*end)
+        return s_m <= p->s_m[0] ? 0 : n - 1;
+    while (p->s_m[lo] > s_m)
+        lo--;
+    while (p->s_m[lo + 1] <= s_m)
+        lo++;
+    w->lo = lo;
+    return lo;
+}
+
+/* The walk's height and slope: profile_height's segment and arithmetic. */
+static inline double walk_height(struct profile_walk *w, double s_m, double *slope)
+{
+    int end;
+    size_t k = walk_segment(w, s_m, &end);
+    if (end)
+        return end_height(w->p, k, w->slope[k], s_m, slope);
+    return segment_height(w->p, k, w->slope[k], w->slope[k + 1], s_m, slope);
+}
+
+double profile_walk_height(struct profile_walk *w, double s_m, double *slope)
+{
+    return walk_height(w, s_m, slope);
+}
+
+/* The same slope, its height not combined (the inlined evaluation drops it). */
+double profile_walk_slope(struct profile_walk *w, double s_m)
+{
+    double slope;
+    walk_height(w, s_m, &slope);
+    return slope;
+}
+
+void profile_walk_release(struct profile_walk *w)
+{
+    if (!w)
+        return;
+    free(w->slope);
+    memset(w, 0, sizeof *w);
 }

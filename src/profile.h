@@ -52,4 +52,19 @@ double profile_node_slope(const double *s, const double *z, size_t n, size_t i);
 void profile_hermite_basis(double u, double b[4], double db[4]);
 void profile_release(struct profile *p);
 
+/* A walk along a profile: profile_height's results bit for bit, cheaper for many
+ * abscissae near one another (the gap profiles of contact_roll.c: ~930,000 heights),
+ * the node slopes computed once and each segment found from the last one's instead of
+ * by bisection. The profile must outlive the walk and not change during it. */
+struct profile_walk {
+    const struct profile *p;
+    double *slope;      /* profile_node_slope at each node */
+    size_t lo;          /* the segment of the last height */
+};
+int profile_walk_start(struct profile_walk *w, const struct profile *p);
+double profile_walk_height(struct profile_walk *w, double s_m, double *slope);
+/* Its slope alone (profile_height's *slope), cheaper. */
+double profile_walk_slope(struct profile_walk *w, double s_m);
+void profile_walk_release(struct profile_walk *w);
+
 #endif

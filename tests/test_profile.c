@@ -162,6 +162,75 @@ done:
     profile_release(&r);
 }
 
+/* 1 if the walk gives profile_height's height and slope (and profile_walk_slope its
+ * slope) at s bit for bit. */
+static int walk_agrees(struct profile_walk *wk, const struct profile *p, double s)
+{
+    double z_ref, d_ref, z, d;
+    z_ref = profile_height(p, s, &d_ref);
+    double d_only = profile_walk_slope(wk, s);
+    z = profile_walk_height(wk, s, &d);
+    return !memcmp(&z, &z_ref, sizeof z) && !memcmp(&d, &d_ref, sizeof d) &&
+           !memcmp(&d_only, &d_ref, sizeof d);
+}
+
+/* The walk (profile.h) against profile_height bit for bit: at every node and halfway,
+ * beyond both ends, along the rising sweeps of contact_roll.c's gap profiles (u - e, u,
+ * u + e, e = 1e-5 m, at 0.1 mm steps, the sweep restarted 0.1 mm further each time), and
+ * at pseudo-random jumps both ways. */
+static void walk_against_height(const char *name, const struct profile *p)
+{
+    struct profile_walk wk;
+    if (profile_walk_start(&wk, p) != RQ_OK) {
+        ok(0, "%s: walk starts", name);
+        return;
+    }
+    long n = 0, bad = 0;
+    double s0 = p->s_m[0], s1 = p->s_m[p->n - 1], span = s1 - s0;
+    for (size_t i = 0; i < p->n; i++) {
+        double at[3] = {p->s_m[i], i + 1 < p->n ? 0.5 * (p->s_m[i] + p->s_m[i + 1]) : s1 + 1e-3,
+                        i == 0 ? s0 - 1e-3 : p->s_m[i]};
+        for (int k = 0; k < 3; k++, n++)
+            bad += !walk_agrees(&wk, p, at[k]);
+    }
+    for (int shift = 0; shift < 40; shift++)
+        for (double u = s0 - 2e-3 + 1e-4 * shift; u < s1 + 2e-3; u += 1e-4)
+            for (int k = -1; k <= 1; k++, n++)
+                bad += !walk_agrees(&wk, p, u + 1e-5 * k);
+    unsigned long x = 12345;
+    for (int k = 0; k < 20000; k++, n++) {
+        x = x * 6364136223846793005ul + 1442695040888963407ul;
+        bad += !walk_agrees(&wk, p, s0 - 0.1 * span + 1.2 * span * (double)(x >> 11) / 9007199254740992.0);
+    }
+    ok(bad == 0, "%s: the walk is profile_height bit for bit (%ld of %ld abscissae differ)", name, bad, n);
+    profile_walk_release(&wk);
+}
+
+static void test_walk(void)
+{
+    const char *file[] = {"models/profiles/s1002.prof", "models/profiles/60e1.prof"};
+    for (size_t k = 0; k < sizeof file / sizeof *file; k++) {
+        struct profile p = {0}, canted = {0};
+        if (profile_load(&p, file[k]) != RQ_OK || profile_rotated(&canted, &p, atan(1.0 / 40)) != RQ_OK) {
+            ok(0, "%s loads and cants", file[k]);
+            profile_release(&p);
+            continue;
+        }
+        walk_against_height(file[k], &p);
+        walk_against_height("canted 1:40", &canted);
+        profile_release(&p);
+        profile_release(&canted);
+    }
+    struct cone_flange cf = {.tread_slope_inv = 40, .flange_offset_m = 0.034,
+                             .flange_angle_rad = 70 * M_PI / 180, .flange_height_m = 0.028,
+                             .root_radius_m = 0.015};
+    struct profile p = {0};
+    ok(profile_cone_flange(&p, &cf) == RQ_OK, "cone and flange for the walk");
+    if (p.n)
+        walk_against_height("cone-flange", &p);
+    profile_release(&p);
+}
+
 /* The SIMPACK reader: the file's own options (mirror, inversion, shift, bounds,
  * units) applied, z down turned to z up, and each malformed line named FILE:LINE. */
 static const char *simpack(const char *type, const char *opts, const char *points)
@@ -216,6 +285,7 @@ int main(void)
     test_interpolant();
     test_cone_flange();
     test_standard_profiles();
+    test_walk();
     test_simpack();
     return tap_done();
 }

@@ -1,8 +1,10 @@
 /* bench_contact_roll.c — the gap profiles of relative_roll = exact (contact_roll.h): build
  * time and lookup cost, S1002 on 60E1 1:40, the 2D model's one-row table (601 ds nodes
- * over +-30 mm). Goals: the profiles built in <= 120 ms (once per solver run) and a
- * lookup <= 1 us (called for every wheel at every right-hand side; 3.5 us when every
- * sample was evaluated, before contact_roll_scan.h). */
+ * over +-30 mm). Goals: the profiles built in <= 20 ms (once per solver run and per
+ * campaign worker; 100 ms when each wheel height bisected for its segment and took its
+ * node slopes anew, before profile.h's walk) and a lookup <= 1 us (called for every
+ * wheel at every right-hand side; 3.5 us when every sample was evaluated, before
+ * contact_roll_scan.h). */
 #include "contact.h"
 #include "contact_roll.h"
 #include "error.h"
@@ -43,7 +45,7 @@ int main(void)
         sink += g.gap0_m + g.second.gap0_m;
     }
     double t2 = cpu_s();
-    printf("exact-roll gap profiles (601 nodes x %zu samples): %.1f ms   goal <= 120 ms\n", t.roll->nx,
+    printf("exact-roll gap profiles (601 nodes x %zu samples): %.1f ms   goal <= 20 ms\n", t.roll->nx,
            (t1 - t0) * 1e3);
     printf("exact-roll lookup: %.2f us   goal <= 1 us   (checksum %.6g)\n", (t2 - t1) / (double)n * 1e6, sink);
     contact_table_release(&t);
