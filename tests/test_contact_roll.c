@@ -2,7 +2,9 @@
  * blocks its bounds skip change nothing. The valleys and the ridge's start against a
  * brute-force scan of every sample (the lookup's search before the blocks, kept here
  * only), and whole lookups against the same lookups evaluating every sample, byte for
- * byte, over a dense (ds, dphi) grid of S1002 / 60E1 and of the cone-and-flange wheel. */
+ * byte, over a dense (ds, dphi) grid of S1002 / 60E1 and of the cone-and-flange wheel.
+ * And the gap profiles' samples against the plain evaluation of wheel and rail, bit for
+ * bit. */
 #include "contact.h"
 #include "contact_roll.h"
 #include "contact_roll_scan.h"
@@ -122,6 +124,38 @@ static long count_open_cells(const struct contact_roll *r)
     return open;
 }
 
+/* The samples of every node against the wheel's and canted rail's heights by
+ * profile_height alone (bisection, node slopes anew: the evaluation before profile.h's
+ * walk), bit for bit: g (height), and gxs, axs (slope and its central differences over
+ * 1e-5 m, contact_roll.c's wheel_at). Returns how many differ. */
+static long samples_differ(const struct contact_table *t, const struct profile *wheel, const struct profile *rail,
+                           long *n)
+{
+    const struct contact_roll *r = t->roll;
+    const double e = 1e-5;
+    struct profile rail_c = {0};
+    long bad = 0;
+    if (profile_rotated(&rail_c, rail, t->cant_rad) != RQ_OK)
+        return -1;
+    for (size_t i = 0; i < r->n_ds; i++)
+        for (size_t j = 0; j < r->nx; j++) {
+            const struct contact_roll_sample *s = &r->node[i * r->nx + j];
+            double u = r->x[j] - (r->offset_m + r->ds_min_m + (double)i * r->ds_step_m), d1, sp, sm;
+            if (u < wheel->s_m[0] || u > wheel->s_m[wheel->n - 1])
+                continue;
+            double d0 = profile_height(wheel, u, &d1);
+            profile_height(wheel, u + e, &sp);
+            profile_height(wheel, u - e, &sm);
+            double d2 = (sp - sm) / (2 * e), d3 = (sp - 2 * d1 + sm) / (e * e);
+            double ref[3] = {d0 - profile_height(&rail_c, r->x[j], NULL), -d2, -(3.0 * d1 * d2 + d0 * d3)};
+            double got[3] = {s->g, s->gxs, s->axs};
+            bad += memcmp(ref, got, sizeof ref) != 0;
+            (*n)++;
+        }
+    profile_release(&rail_c);
+    return bad;
+}
+
 /* The grid (dense): ds -8..7 mm every 0.02 mm (0.0173 mm past the 0.1 mm nodes), dphi
  * -30..30 mrad every 0.5 mrad, and every 1 um across the flange root (6.5-6.75 mm) at
  * -6..6 mrad; and ds over the whole table every 0.37 mm at -30..30 mrad (the wheel's
@@ -137,6 +171,9 @@ static void test_pair(const char *name, const struct profile *wheel, const struc
         contact_table_release(&t);
         return;
     }
+    long n = 0, differ = samples_differ(&t, wheel, rail, &n);
+    ok(differ == 0 && n > 0, "%s: the gap profiles are profile_height's bit for bit (%ld of %ld samples "
+       "differ)", name, differ, n);
     for (int k = 0; dense && k <= 750; k++)
         for (int q = -60; q <= 60; q++)
             compare_at(&t, -0.008 + 2e-5 * k + 1.73e-5, 5e-4 * q, &y);
