@@ -41,7 +41,7 @@ $(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(BUILD)/librailquake.a
 	$(CC) $(RQ_CFLAGS) $(CFLAGS) $(RQ_CPPFLAGS) $(CPPFLAGS) -Itests $(LDFLAGS) -o $@ $< \
 		$(BUILD)/librailquake.a $(RQ_LDLIBS) $(TEST_LDLIBS) $(LDLIBS)
 
-$(BUILD)/tools/%: tools/%.c $(BUILD)/librailquake.a
+$(BUILD)/tools/%: tools/%.c $(wildcard tools/*.h) $(BUILD)/librailquake.a
 	@mkdir -p $(@D)
 	$(CC) $(RQ_CFLAGS) $(CFLAGS) $(RQ_CPPFLAGS) $(CPPFLAGS) $(LDFLAGS) -o $@ $< \
 		$(BUILD)/librailquake.a $(RQ_LDLIBS) $(LDLIBS)

@@ -10,6 +10,7 @@
 #include "model3d.h"
 #include "model3d_fe.h"
 #include "model3d_static.h"
+#include "params_variant.h"
 #include "solver.h"
 #include "tap.h"
 #include "solve3d.h"
@@ -271,17 +272,9 @@ static void test_window(void)
 {
     const char *tmp = getenv("RQ_TMP");
     char path[4096];
-    struct kvfile kv = {0};
     snprintf(path, sizeof path, "%s/crh-3d-window32.params", tmp ? tmp : "/tmp");
-    int rc = kvfile_read(&kv, "models/crh-3d.params");
-    size_t len = 0;
-    char *text = rc < 0 ? NULL : (kvfile_set(&kv, "track_fe_slabs", "32", 0), kvfile_format(&kv, &len));
-    FILE *fp = text ? fopen(path, "w") : NULL;
-    int written = fp && fwrite(text, 1, len, fp) == len;
-    if (fp)
-        written &= fclose(fp) == 0;
-    free(text);
-    kvfile_release(&kv);
+    static const char *const keys[] = {"track_fe_slabs", "32"};
+    int written = params_variant_write("models/crh-3d.params", path, keys, 1) == 0;
     struct peaks p16, p32;
     char params[4200];
     snprintf(params, sizeof params, "params=%s", path);

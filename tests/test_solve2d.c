@@ -23,6 +23,7 @@
 #include "kvfile.h"
 #include "model2d.h"
 #include "model2d_static.h"
+#include "params_variant.h"
 #include "peaks.h"
 #include "record.h"
 #include "solver.h"
@@ -237,21 +238,9 @@ static int hand_overturning(const char *params, double a, double pbar_n, double 
  * width 1.5 m, torsion constant x 1000, lateral fasteners x 100, written to path. */
 static int write_stiff_rails(const char *path)
 {
-    struct kvfile kv = {0};
-    int rc = kvfile_read(&kv, "models/crh-2d.params");
-    size_t len = 0;
-    char *text = NULL;
-    if (rc == 0 && kvfile_set(&kv, "rail_foot_width_m", "1.5", 0) == 0 &&
-        kvfile_set(&kv, "rail_torsion_constant_m4", "215e-5", 0) == 0 &&
-        kvfile_set(&kv, "fastener_lateral_stiffness_n_per_m", "30e8", 0) == 0)
-        text = kvfile_format(&kv, &len);
-    FILE *fp = text ? fopen(path, "w") : NULL;
-    int written = fp && fwrite(text, 1, len, fp) == len;
-    if (fp)
-        written &= fclose(fp) == 0;
-    free(text);
-    kvfile_release(&kv);
-    return written ? 0 : -1;
+    static const char *const keys[] = {"rail_foot_width_m", "1.5", "rail_torsion_constant_m4", "215e-5",
+                                       "fastener_lateral_stiffness_n_per_m", "30e8"};
+    return params_variant_write("models/crh-2d.params", path, keys, 3);
 }
 
 static void test_quasi_static(void)

@@ -4,28 +4,20 @@
  * lookup <= 100 ns (several per right-hand side evaluation). */
 #include "contact.h"
 #include "error.h"
+#include "bench.h"
 
 #include <stdio.h>
-#include <time.h>
-
-static double cpu_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 int main(void)
 {
     struct profile w = {0}, r = {0};
     struct contact_table t = {0};
-    if (profile_load(&w, "models/profiles/s1002.prof") != RQ_OK
-        || profile_load(&r, "models/profiles/60e1.prof") != RQ_OK)
+    if (bench_profiles(&w, &r) != RQ_OK)
         return 1;
-    double t0 = cpu_s();
+    double t0 = bench_cpu_s();
     if (contact_table_build(&t, &w, &r, 0.46, -0.020, 0.020, 801, 0.02, 9) != RQ_OK)
         return 1;
-    double t1 = cpu_s();
+    double t1 = bench_cpu_s();
     const long n = 2000000;
     double sink = 0;
     struct contact_geometry g;
@@ -35,7 +27,7 @@ int main(void)
         contact_table_lookup(&t, ds, dphi, &g);
         sink += g.gap0_m;
     }
-    double t2 = cpu_s();
+    double t2 = bench_cpu_s();
     printf("contact table build (801 x 9 cells): %.1f ms   goal <= 50 ms\n", (t1 - t0) * 1e3);
     printf("contact table lookup: %.1f ns   goal <= 100 ns   (checksum %.3g)\n",
            (t2 - t1) / (double)n * 1e9, sink);

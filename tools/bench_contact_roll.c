@@ -8,29 +8,21 @@
 #include "contact.h"
 #include "contact_roll.h"
 #include "error.h"
+#include "bench.h"
 
 #include <stdio.h>
-#include <time.h>
-
-static double cpu_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 int main(void)
 {
     struct profile w = {0}, r = {0};
     struct contact_table t = {0};
-    if (profile_load(&w, "models/profiles/s1002.prof") != RQ_OK
-        || profile_load(&r, "models/profiles/60e1.prof") != RQ_OK
+    if (bench_profiles(&w, &r) != RQ_OK
         || contact_table_build(&t, &w, &r, 0.46, -0.030, 0.030, 601, 0.0, 1) != RQ_OK)
         return 1;
-    double t0 = cpu_s();
+    double t0 = bench_cpu_s();
     if (contact_table_add_roll(&t, &w, &r) != RQ_OK)
         return 1;
-    double t1 = cpu_s();
+    double t1 = bench_cpu_s();
     /* the range of the 2D El Centro run at 0.155 g (ds within 0.2 mm of centre, the
      * rails' roll within 4 mrad, 0.75 mrad rms: mostly the crown and the gauge shoulder,
      * two valleys) and, one lookup in four, of a run at the flange (ds within 8 mm) */
@@ -44,7 +36,7 @@ int main(void)
         contact_table_lookup(&t, ds, dphi, &g);
         sink += g.gap0_m + g.second.gap0_m;
     }
-    double t2 = cpu_s();
+    double t2 = bench_cpu_s();
     printf("exact-roll gap profiles (601 nodes x %zu samples): %.1f ms   goal <= 20 ms\n", t.roll->nx,
            (t1 - t0) * 1e3);
     printf("exact-roll lookup: %.2f us   goal <= 1 us   (checksum %.6g)\n", (t2 - t1) / (double)n * 1e6, sink);
