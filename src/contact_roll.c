@@ -34,22 +34,6 @@ static void wheel_at(struct profile_walk *w, double u, double d[4])
     d[3] = (sp - 2 * d[1] + sm) / (e * e);
 }
 
-/* One node's sample (contact_roll.h): with w = z_w(u), u = x - offset - ds, and d/ds =
- * -d/du at fixed x: g = w - z_r, g_x = w' - z_r', g_s = -w', g_xs = -w'';
- * A = u + w w', A_x = 1 + w'^2 + w w'', A_s = -A_x, A_xs = -(3 w' w'' + w w'''). */
-static void node_sample(const double w[4], double u, double zr, double sr,
-                        struct contact_roll_sample *n)
-{
-    n->g = w[0] - zr;
-    n->gx = w[1] - sr;
-    n->gs = -w[1];
-    n->gxs = -w[2];
-    n->a = u + w[0] * w[1];
-    n->ax = 1.0 + w[1] * w[1] + w[0] * w[2];
-    n->as = -n->ax;
-    n->axs = -(3.0 * w[1] * w[2] + w[0] * w[3]);
-}
-
 /* The rail abscissae from x_lo to x_hi: CONTACT_ROLL_FINE_M apart where the canted rail
  * is steeper than CONTACT_ROLL_STEEP (at either end of a coarse step), else
  * CONTACT_ROLL_STEP_M; into x (when not NULL); returns how many (0 beyond max). */
@@ -108,17 +92,16 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
         return rc;
     }
     for (size_t i = 0; i < t->n_ds; i++) {
-        double shift = r->offset_m + t->ds_min_m + (double)i * t->ds_step_m;
+        double shift = contact_roll_shift(r, i);
         for (size_t j = 0; j < nx; j++) {
             double u = r->x[j] - shift, w[4];
             struct contact_roll_sample *n = &r->node[i * nx + j];
             if (u < u_lo || u > u_hi) {
-                memset(n, 0, sizeof *n);
-                n->g = NAN;
+                *n = (struct contact_roll_sample){.w = NAN};
                 continue;
             }
             wheel_at(&walk, u, w);
-            node_sample(w, u, r->z_rail[j], r->slope_rail[j], n);
+            *n = (struct contact_roll_sample){w[0], w[1], w[2], w[3]};
         }
     }
     profile_walk_release(&walk);
@@ -168,10 +151,12 @@ struct roll_memo {
     struct exact_sample e[ROLL_MEMO];
 };
 
-/* One lookup's state: the cell along ds, its Hermite weights (those of the slopes times
- * the node step h, bh and dbh), the roll, the memo. */
+/* One lookup's state: the cell along ds (its nodes' samples and shifts), its Hermite
+ * weights (those of the slopes times the node step h, bh and dbh), the roll, the memo. */
 struct roll_at {
     const struct contact_roll *r;
+    const struct contact_roll_sample *n0, *n1;
+    double shift0, shift1;
     size_t i;
     double ds, dphi, on_ds, fu, b[4], db[4], bh[4], dbh[4];
     struct roll_memo *memo;
@@ -188,14 +173,17 @@ static double along_ds(const double *w, double f0, double fs0, double f1, double
  * wheel is not over x_j at either node. */
 static int exact_values(const struct roll_at *a, size_t j, struct exact_sample *e)
 {
-    const struct contact_roll_sample *n0 = &a->r->node[a->i * a->r->nx + j], *n1 = n0 + a->r->nx;
-    if (isnan(n0->g) || isnan(n1->g))
+    const struct contact_roll *r = a->r;
+    if (isnan(a->n0[j].w) || isnan(a->n1[j].w))
         return 0;
-    double p = a->dphi;
-    double g = along_ds(a->bh, n0->g, n0->gs, n1->g, n1->gs);
-    double gx = along_ds(a->bh, n0->gx, n0->gxs, n1->gx, n1->gxs);
-    e->A = along_ds(a->bh, n0->a, n0->as, n1->a, n1->as);
-    e->Ax = along_ds(a->bh, n0->ax, n0->axs, n1->ax, n1->axs);
+    struct contact_roll_fields n0, n1;
+    double x = r->x[j], zr = r->z_rail[j], sr = r->slope_rail[j], p = a->dphi;
+    contact_roll_fields_of(&a->n0[j], x - a->shift0, zr, sr, &n0);
+    contact_roll_fields_of(&a->n1[j], x - a->shift1, zr, sr, &n1);
+    double g = along_ds(a->bh, n0.g, n0.gs, n1.g, n1.gs);
+    double gx = along_ds(a->bh, n0.gx, n0.gxs, n1.gx, n1.gxs);
+    e->A = along_ds(a->bh, n0.a, n0.as, n1.a, n1.as);
+    e->Ax = along_ds(a->bh, n0.ax, n0.axs, n1.ax, n1.axs);
     e->G = g + p * e->A;
     e->Gx = gx + p * e->Ax;
     e->Gs = e->Gxs = NAN;
@@ -205,12 +193,15 @@ static int exact_values(const struct roll_at *a, size_t j, struct exact_sample *
 /* Its ds derivatives. */
 static void exact_slopes(const struct roll_at *a, size_t j, struct exact_sample *e)
 {
-    const struct contact_roll_sample *n0 = &a->r->node[a->i * a->r->nx + j], *n1 = n0 + a->r->nx;
-    double h = a->r->ds_step_m, p = a->dphi;
-    double gs = along_ds(a->dbh, n0->g, n0->gs, n1->g, n1->gs) / h;
-    double gxs = along_ds(a->dbh, n0->gx, n0->gxs, n1->gx, n1->gxs) / h;
-    double as = along_ds(a->dbh, n0->a, n0->as, n1->a, n1->as) / h;
-    double axs = along_ds(a->dbh, n0->ax, n0->axs, n1->ax, n1->axs) / h;
+    const struct contact_roll *r = a->r;
+    struct contact_roll_fields n0, n1;
+    double x = r->x[j], zr = r->z_rail[j], sr = r->slope_rail[j], h = r->ds_step_m, p = a->dphi;
+    contact_roll_fields_of(&a->n0[j], x - a->shift0, zr, sr, &n0);
+    contact_roll_fields_of(&a->n1[j], x - a->shift1, zr, sr, &n1);
+    double gs = along_ds(a->dbh, n0.g, n0.gs, n1.g, n1.gs) / h;
+    double gxs = along_ds(a->dbh, n0.gx, n0.gxs, n1.gx, n1.gxs) / h;
+    double as = along_ds(a->dbh, n0.a, n0.as, n1.a, n1.as) / h;
+    double axs = along_ds(a->dbh, n0.ax, n0.axs, n1.ax, n1.axs) / h;
     e->Gs = a->on_ds * (gs + p * as);
     e->Gxs = a->on_ds * (gxs + p * axs);
 }
@@ -514,6 +505,10 @@ static void roll_at_start(struct roll_at *a, const struct contact_roll *r, doubl
     a->dphi = isfinite(dphi_rad) ? dphi_rad : 0.0;
     a->i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, cds);
     a->ds = r->ds_min_m + ((double)a->i + fu) * r->ds_step_m;
+    a->n0 = &r->node[a->i * r->nx];
+    a->n1 = a->n0 + r->nx;
+    a->shift0 = contact_roll_shift(r, a->i);
+    a->shift1 = contact_roll_shift(r, a->i + 1);
     a->on_ds = *cds ? 0.0 : 1.0;
     a->fu = fu;
     profile_hermite_basis(fu, a->b, a->db);

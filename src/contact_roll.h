@@ -56,9 +56,19 @@
 /* Most samples a gap profile may have (a rail head with its margins is ~80 mm: 800). */
 #define CONTACT_ROLL_MAX_SAMPLES 1000
 
-/* Node data of one sample: g, A and their derivatives in ds, x and both (the scan of
- * every sample, contact_roll_scan.h, reads the first four). */
+/* Node data of one sample: the wheel's height z_w and its first three derivatives in u
+ * at u = x_j - shift_i (contact_roll_shift); w = NAN: no wheel over x_j. The gap g, the
+ * arm A and their derivatives are derived where they are read (contact_roll_gap_arm,
+ * contact_roll_fields) by the expressions that once filled a table of all eight (20 MB
+ * at 601 x 517, against 10 MB so): the same bits. */
 struct contact_roll_sample {
+    double w, w1, w2, w3;
+};
+
+/* g = z_w - z_r, its ds slope g_s = -z_w', A = u + z_w z_w' and A_s = -(1 + z_w'^2 +
+ * z_w z_w'') (d/ds = -d/du at fixed x), with their x slopes g_x = z_w' - z_r', g_xs =
+ * -z_w'', A_x = -A_s, A_xs = -(3 z_w' z_w'' + z_w z_w'''). */
+struct contact_roll_fields {
     double g, gs, a, as, gx, gxs, ax, axs;
 };
 
@@ -68,11 +78,47 @@ struct contact_roll {
     double *x;                 /* rail abscissae x_j (pair frame), nx of them */
     size_t nx, n_ds;
     double *z_rail, *slope_rail;         /* per sample */
-    struct contact_roll_sample *node;    /* [i * nx + j]; g = NAN: no wheel over x_j */
+    struct contact_roll_sample *node;    /* [i * nx + j]; w = NAN: no wheel over x_j */
     struct contact_roll_block *block;    /* per ds cell, the bounds of its sample blocks */
     double offset_m, cant_rad, radius_m, ds_min_m, ds_step_m;
     int full_scan;             /* tests only: 1 evaluates every sample (no block skipped) */
 };
+
+/* The wheel's lateral shift at ds node i: u = x_j - shift at its samples. */
+static inline double contact_roll_shift(const struct contact_roll *r, size_t i)
+{
+    return r->offset_m + r->ds_min_m + (double)i * r->ds_step_m;
+}
+
+/* g, g_s, A, A_s of sample n (u = x_j - shift, zr the rail's height at x_j): the four the
+ * scan reads (contact_roll_scan.h). */
+static inline void contact_roll_gap_arm(const struct contact_roll_sample *n, double u, double zr,
+                                        struct contact_roll_fields *f)
+{
+    f->g = n->w - zr;
+    f->gs = -n->w1;
+    f->a = u + n->w * n->w1;
+    f->as = -(1.0 + n->w1 * n->w1 + n->w * n->w2);
+}
+
+/* Every field of sample n (u, zr as contact_roll_gap_arm, sr the rail's slope at x_j). */
+static inline void contact_roll_fields_of(const struct contact_roll_sample *n, double u, double zr, double sr,
+                                          struct contact_roll_fields *f)
+{
+    contact_roll_gap_arm(n, u, zr, f);
+    f->gx = n->w1 - sr;
+    f->gxs = -n->w2;
+    f->ax = -f->as;
+    f->axs = -(3.0 * n->w1 * n->w2 + n->w * n->w3);
+}
+
+/* Every field of sample j of node i. */
+static inline void contact_roll_fields(const struct contact_roll *r, size_t i, size_t j,
+                                       struct contact_roll_fields *f)
+{
+    contact_roll_fields_of(&r->node[i * r->nx + j], r->x[j] - contact_roll_shift(r, i), r->z_rail[j],
+                           r->slope_rail[j], f);
+}
 
 /* Gives the one-row table t (built from wheel and rail, contact.h) its gap profiles:
  * its lookups then search them at the relative roll. Errors return RQ_ERR_RUN and

@@ -46,23 +46,26 @@ static double min_of(double a, double b)
     return b < a ? b : a;
 }
 
-static void node_range(const double *x, const struct contact_roll_sample *n, size_t k0, size_t k1,
-                       struct block_range *q)
+/* Of node i, samples k0..k1 (at most CONTACT_ROLL_BLOCK + 1). */
+static void node_range(const struct contact_roll *r, size_t i, size_t k0, size_t k1, struct block_range *q)
 {
+    const double *x = r->x;
+    struct contact_roll_fields f[CONTACT_ROLL_BLOCK + 1], *n = f - k0;
     *q = (struct block_range){.dg_lo = INFINITY, .dg_hi = -INFINITY, .da_lo = INFINITY,
                               .da_hi = -INFINITY, .dx_min = INFINITY};
     for (size_t k = k0; k <= k1; k++) {
-        if (isnan(n[k].g)) {
+        if (isnan(r->node[i * r->nx + k].w)) {
             q->open = 1;
             return;
         }
+        contact_roll_fields(r, i, k, &n[k]);
         q->g = max_of(q->g, fabs(n[k].g));
         q->gs = max_of(q->gs, fabs(n[k].gs));
         q->a = max_of(q->a, fabs(n[k].a));
         q->as = max_of(q->as, fabs(n[k].as));
     }
     for (size_t k = k0; k < k1; k++) {
-        const struct contact_roll_sample *s0 = &n[k], *s1 = s0 + 1;
+        const struct contact_roll_fields *s0 = &n[k], *s1 = s0 + 1;
         double dx = x[k + 1] - x[k], dg = (s1->g - s0->g) / dx, da = (s1->a - s0->a) / dx;
         q->dg_lo = min_of(q->dg_lo, dg);
         q->dg_hi = max_of(q->dg_hi, dg);
@@ -121,7 +124,7 @@ int contact_roll_scan_build(struct contact_roll *r)
     for (size_t i = 0; i < r->n_ds; i++)
         for (size_t b = 0; b < nb; b++) {
             size_t k0 = b * CONTACT_ROLL_BLOCK, k1 = k0 + CONTACT_ROLL_BLOCK;
-            node_range(r->x, &r->node[i * nx], k0, k1 < nx - 1 ? k1 : nx - 1, &node[i % 2][b]);
+            node_range(r, i, k0, k1 < nx - 1 ? k1 : nx - 1, &node[i % 2][b]);
             if (i == 0)
                 continue;
             struct block_range q;
@@ -140,12 +143,20 @@ int contact_roll_scan_build(struct contact_roll *r)
  * S1002 / 60E1 two valleys 4 mm apart lie within 1 um of each other: ranked by the
  * estimate, the lookup took the wrong one for the closest point and the gap jumped by
  * 2.5 um within 1 um of lateral shift). */
+static inline double gap_at(const struct contact_roll_scan *s, size_t j)
+{
+    const struct contact_roll *r = s->r;
+    struct contact_roll_fields n0, n1;
+    double x = r->x[j], zr = r->z_rail[j], p = s->p;
+    contact_roll_gap_arm(&s->n0[j], x - s->shift0, zr, &n0);
+    contact_roll_gap_arm(&s->n1[j], x - s->shift1, zr, &n1);
+    return s->w0 * (n0.g + p * n0.a) + s->w1h * (n0.gs + p * n0.as) + s->w2 * (n1.g + p * n1.a) +
+           s->w3h * (n1.gs + p * n1.as);
+}
+
 double contact_roll_scan_gap(const struct contact_roll_scan *s, size_t j)
 {
-    const struct contact_roll_sample *n0 = &s->n0[j], *n1 = &s->n1[j];
-    double p = s->p;
-    return s->w0 * (n0->g + p * n0->a) + s->w1h * (n0->gs + p * n0->as) + s->w2 * (n1->g + p * n1->a) +
-           s->w3h * (n1->gs + p * n1->as);
+    return gap_at(s, j);
 }
 
 /* +1 if the computed G rises strictly over every pair of the block, -1 if it falls, 0
@@ -164,7 +175,7 @@ static int block_trend(const struct contact_roll_block *bl, double p)
  * (excluded): all of an undecided block; the first of a decided one after an undecided
  * one or where the trend turns (the only places of a decided block where a valley, the
  * lowest sample or a ridge's highest can lie); none otherwise. The row's last sample is
- * evaluated besides. */
+ * evaluated besides. Once a lookup, into s->end (the trends of blocks b - 1 and b set). */
 static size_t evaluated_end(const struct contact_roll_scan *s, size_t b)
 {
     size_t k0 = b * CONTACT_ROLL_BLOCK, nx = s->r->nx;
@@ -175,7 +186,7 @@ static size_t evaluated_end(const struct contact_roll_scan *s, size_t b)
 
 static int evaluated(const struct contact_roll_scan *s, size_t j)
 {
-    return j + 1 == s->r->nx || j < evaluated_end(s, j / CONTACT_ROLL_BLOCK);
+    return j + 1 == s->r->nx || j < s->end[j / CONTACT_ROLL_BLOCK];
 }
 
 void contact_roll_scan_start(struct contact_roll_scan *s, const struct contact_roll *r, size_t i,
@@ -185,6 +196,8 @@ void contact_roll_scan_start(struct contact_roll_scan *s, const struct contact_r
     s->r = r;
     s->n0 = &r->node[i * nx];
     s->n1 = s->n0 + nx;
+    s->shift0 = contact_roll_shift(r, i);
+    s->shift1 = contact_roll_shift(r, i + 1);
     s->w0 = b[0];
     s->w1h = b[1] * r->ds_step_m;
     s->w2 = b[2];
@@ -193,12 +206,11 @@ void contact_roll_scan_start(struct contact_roll_scan *s, const struct contact_r
     s->nb = blocks_of(nx);
     s->evaluated = 0;
     const struct contact_roll_block *bl = &r->block[i * s->nb];
-    for (size_t k = 0; k < s->nb; k++)
-        s->trend[k] = (signed char)(r->full_scan ? 0 : block_trend(&bl[k], p));
     for (size_t k = 0; k < s->nb; k++) {
-        size_t k0 = k * CONTACT_ROLL_BLOCK, k1 = evaluated_end(s, k);
+        s->trend[k] = (signed char)(r->full_scan ? 0 : block_trend(&bl[k], p));
+        size_t k0 = k * CONTACT_ROLL_BLOCK, k1 = s->end[k] = evaluated_end(s, k);
         for (size_t j = k0; j < k1; j++)
-            s->G[j] = contact_roll_scan_gap(s, j);
+            s->G[j] = gap_at(s, j);
         s->evaluated += k1 - k0;
     }
     s->G[nx - 1] = contact_roll_scan_gap(s, nx - 1);
@@ -248,7 +260,7 @@ size_t contact_roll_scan_valleys(const struct contact_roll_scan *s, size_t *j)
     /* the evaluated samples in order of k (evaluated_end): the lowest and every valley
      * are among them; inside an undecided block both pairs of a sample are its own */
     for (size_t b = 0; b < s->nb; b++)
-        for (size_t k0 = b * CONTACT_ROLL_BLOCK, k = k0, k1 = evaluated_end(s, b); k < k1; k++) {
+        for (size_t k0 = b * CONTACT_ROLL_BLOCK, k = k0, k1 = s->end[b]; k < k1; k++) {
             double v = G[k];
             if (isnan(v))
                 continue;

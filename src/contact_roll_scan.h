@@ -41,9 +41,11 @@
 struct contact_roll_scan {
     const struct contact_roll *r;
     const struct contact_roll_sample *n0, *n1;
+    double shift0, shift1;                        /* the nodes' (contact_roll_shift) */
     double w0, w1h, w2, w3h, p;
     size_t nb;                                    /* blocks */
     signed char trend[CONTACT_ROLL_MAX_BLOCKS];   /* +1 rises, -1 falls, 0 evaluated */
+    size_t end[CONTACT_ROLL_MAX_BLOCKS];          /* block b's evaluated samples: b * BLOCK to end */
     size_t evaluated;                             /* samples whose G was evaluated */
     double G[CONTACT_ROLL_MAX_SAMPLES];           /* at the evaluated samples */
 };

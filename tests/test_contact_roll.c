@@ -117,7 +117,7 @@ static long count_open_cells(const struct contact_roll *r)
     long open = 0;
     for (size_t i = 0; i < r->n_ds; i++)
         for (size_t k = 0; k < r->nx; k++)
-            if (isnan(r->node[i * r->nx + k].g)) {
+            if (isnan(r->node[i * r->nx + k].w)) {
                 open++;
                 break;
             }
@@ -126,8 +126,9 @@ static long count_open_cells(const struct contact_roll *r)
 
 /* The samples of every node against the wheel's and canted rail's heights by
  * profile_height alone (bisection, node slopes anew: the evaluation before profile.h's
- * walk), bit for bit: g (height), and gxs, axs (slope and its central differences over
- * 1e-5 m, contact_roll.c's wheel_at). Returns how many differ. */
+ * walk), bit for bit: every field as contact_roll_fields derives it (contact_roll.h's
+ * formulas, z_w'' and z_w''' the central differences of the slope over 1e-5 m,
+ * contact_roll.c's wheel_at). Returns how many differ. */
 static long samples_differ(const struct contact_table *t, const struct profile *wheel, const struct profile *rail,
                            long *n)
 {
@@ -139,17 +140,18 @@ static long samples_differ(const struct contact_table *t, const struct profile *
         return -1;
     for (size_t i = 0; i < r->n_ds; i++)
         for (size_t j = 0; j < r->nx; j++) {
-            const struct contact_roll_sample *s = &r->node[i * r->nx + j];
-            double u = r->x[j] - (r->offset_m + r->ds_min_m + (double)i * r->ds_step_m), d1, sp, sm;
+            double u = r->x[j] - (r->offset_m + r->ds_min_m + (double)i * r->ds_step_m), w1, sp, sm, sr;
             if (u < wheel->s_m[0] || u > wheel->s_m[wheel->n - 1])
                 continue;
-            double d0 = profile_height(wheel, u, &d1);
+            double w = profile_height(wheel, u, &w1), zr = profile_height(&rail_c, r->x[j], &sr);
             profile_height(wheel, u + e, &sp);
             profile_height(wheel, u - e, &sm);
-            double d2 = (sp - sm) / (2 * e), d3 = (sp - 2 * d1 + sm) / (e * e);
-            double ref[3] = {d0 - profile_height(&rail_c, r->x[j], NULL), -d2, -(3.0 * d1 * d2 + d0 * d3)};
-            double got[3] = {s->g, s->gxs, s->axs};
-            bad += memcmp(ref, got, sizeof ref) != 0;
+            double w2 = (sp - sm) / (2 * e), w3 = (sp - 2 * w1 + sm) / (e * e), ax = 1.0 + w1 * w1 + w * w2;
+            struct contact_roll_fields got, ref = {.g = w - zr, .gs = -w1, .a = u + w * w1, .as = -ax,
+                                                   .gx = w1 - sr, .gxs = -w2, .ax = ax,
+                                                   .axs = -(3.0 * w1 * w2 + w * w3)};
+            contact_roll_fields(r, i, j, &got);
+            bad += memcmp(&ref, &got, sizeof ref) != 0;
             (*n)++;
         }
     profile_release(&rail_c);
@@ -172,8 +174,8 @@ static void test_pair(const char *name, const struct profile *wheel, const struc
         return;
     }
     long n = 0, differ = samples_differ(&t, wheel, rail, &n);
-    ok(differ == 0 && n > 0, "%s: the gap profiles are profile_height's bit for bit (%ld of %ld samples "
-       "differ)", name, differ, n);
+    ok(differ == 0 && n > 0, "%s: the gap profiles' eight fields are profile_height's bit for bit (%ld of "
+       "%ld samples differ)", name, differ, n);
     for (int k = 0; dense && k <= 750; k++)
         for (int q = -60; q <= 60; q++)
             compare_at(&t, -0.008 + 2e-5 * k + 1.73e-5, 5e-4 * q, &y);

@@ -40,6 +40,10 @@ int main(void)
     printf("exact-roll gap profiles (601 nodes x %zu samples): %.1f ms   goal <= 20 ms\n", t.roll->nx,
            (t1 - t0) * 1e3);
     printf("exact-roll lookup: %.2f us   goal <= 1 us   (checksum %.6g)\n", (t2 - t1) / (double)n * 1e6, sink);
+    /* the profiles' node samples, the bulk of a 2D job's memory (4 doubles a sample; 8
+     * when every derived field was stored: 19.9 MB, a 2D job's peak 23.6 MB) */
+    printf("exact-roll node samples: %.1f MB\n",
+           (double)(t.roll->n_ds * t.roll->nx * sizeof *t.roll->node) / 1e6);
     contact_table_release(&t);
     profile_release(&w);
     profile_release(&r);
