@@ -208,7 +208,7 @@ static void exact_slopes(const struct roll_at *a, size_t j, struct exact_sample 
 
 /* The exact sample j, its ds derivatives too when full (the searches need them at the
  * extremum only); returns 0 where the wheel is not over x_j at either node. */
-static int exact_at(const struct roll_at *a, size_t j, int full, struct exact_sample *e)
+static inline int exact_at(const struct roll_at *a, size_t j, int full, struct exact_sample *e)
 {
     struct roll_memo *m = a->memo;
     size_t k = j % ROLL_MEMO;
