@@ -222,7 +222,7 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
      * table's cells spread the flange contact's passage from the root to the flank over
      * 0.1 mm of lateral shift, where the exact search passes within ~10 um: there the
      * rigid track's flange impacts at speed converge under the first order and not under
-     * the search (tests/test_model3d.c, test_convergence). So the rigid track takes the
+     * the search (tests/test_model3d_numerics.c, test_convergence). So the rigid track takes the
      * first order unless the job names the geometry. */
     if (!ask.relative_roll && m->track == MODEL3D_TRACK_RIGID)
         ask.relative_roll = "first_order";

@@ -264,7 +264,7 @@ static int sample3d(double t, const double *y, void *user)
 
 /* ---- keys ------------------------------------------------------------------------------ */
 
-/* Tolerances per state kind (convergence: tests/test_model3d.c). The rails' sections
+/* Tolerances per state kind (convergence: tests/test_model3d_numerics.c). The rails' sections
  * under the wheels (the lumped track's, displacements and velocities) take
  * RAIL_ATOL_FACTOR times model3d_scales' tolerances: at 300 km/h on the +-4 mm track their
  * vertical motion on the pads led the error estimate (every limiting state a rail's
