@@ -59,6 +59,11 @@ struct integrator_options {
      * steps, so the error test holds the step where such a mode rings at about the
      * tolerance; orders 1 and 2 damp every decaying mode at every step. */
     int max_order;
+    /* CVODE: Newton iterations allowed per step before a convergence failure (0: CVODE's
+     * 3). A failure costs a fresh Jacobian, a factorisation and a step cut to a quarter;
+     * where the iteration converges slowly but surely (a moving load on a mesh: the
+     * Jacobian's coupling ages with the travel) one or two more iterations are cheaper */
+    int max_nonlin_iters;
     /* CVODE: restart the integration (CVodeReInit: order 1, a fresh step) at every root
      * of the system's event functions, so that no step spans the kink of a contact
      * opening or closing or of an impact (the BDF history across it is not smooth) */

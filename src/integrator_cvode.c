@@ -339,6 +339,9 @@ static int cv_setup(void *mem, const struct integrator_system *sys,
         return RQ_ERR_RUN;
     if (opt->max_order > 0 && check(CVodeSetMaxOrd(mem, opt->max_order), "CVodeSetMaxOrd") < 0)
         return RQ_ERR_RUN;
+    if (opt->max_nonlin_iters > 0 &&
+        check(CVodeSetMaxNonlinIters(mem, opt->max_nonlin_iters), "CVodeSetMaxNonlinIters") < 0)
+        return RQ_ERR_RUN;
     if (opt->max_step_s > 0 && check(CVodeSetMaxStep(mem, opt->max_step_s), "CVodeSetMaxStep") < 0)
         return RQ_ERR_RUN;
     if (sys->n_roots > 0 && check(CVodeRootInit(mem, sys->n_roots, cv_roots), "CVodeRootInit") < 0)
