@@ -333,11 +333,25 @@ done:
  * 0.05 m, but a tenfold looser slope put a spurious 0.72 for 0.55 into max Q/P, State A
  * at 300 km/h, 1 s), atol / 0.1 m on the rails' roll (their head lever) and
  * rail_factor atol / 2.5 m on the slabs' rotations (their width); velocities 1000 times
- * (model3d_scales' rate). The roll takes no rail_factor: the wheel sees the rails' roll
- * through linear torsion elements, whose rate jumps at every node the wheel crosses, and
- * with the factor max Q/P of State A at 300 km/h (0.3 s, +-4 mm, seed 1) was 3.3 % off
- * the converged value (0.2334 against 0.2260 at rtol 1e-8, atol 1e-10), without it
- * 0.1 % (0.2257), at 28 % more steps (tightening the slopes instead: 78 %). */
+ * (model3d_scales' rate) but the roll's, ROLL_RATE_FACTOR times that. The roll takes no
+ * rail_factor: the wheel sees the rails' roll through linear torsion elements, whose rate
+ * jumps at every node the wheel crosses, and with the factor max Q/P of State A at 300
+ * km/h (0.3 s, +-4 mm, seed 1) was 3.3 % off the converged value (0.2334 against 0.2260
+ * at rtol 1e-8, atol 1e-10), without it 0.1 % (0.2257), at 28 % more steps (tightening
+ * the slopes instead: 78 %). */
+/* The roll's rate: the roll moment reaches the nodes through the linear elements' hat
+ * functions, whose slope flips at every node the wheel crosses, so the nodes' roll
+ * accelerations kink there and their roll rates led CVODE's error estimate in 83 % of
+ * the steps (State A at 300 km/h on El Centro 0.1 g, 1 s, BDF order 2). At ten times
+ * the rate's tolerance, 1e-3 rad/s, the roll stays at atol / 0.1 m and is the tighter of
+ * the two for any motion below 1.6 kHz (1e-7 rad against 1e-3 rad/s), far above the
+ * track's 174 Hz resonance; the rate reaches the wheel through the contact point's
+ * velocity (creepage, contact damping) at the head's 0.1 m lever, where 1e-3 rad/s is
+ * 1e-4 m/s, the rails' own lateral and vertical rate tolerance (rail_factor 10 x 1000 x
+ * 1e-8 m). Over 3 s of that run the steps fell from 27,088 to 20,807 (19,473 with
+ * solver_3d.c's FE_NEWTON_ITERS), max Q/P, its 0.05 s value and Delta P / Pbar within
+ * 0.02 % (convergence: tests/test_model3d_fe.c). */
+#define ROLL_RATE_FACTOR 10.0
 void model3d_fe_scales(const struct model3d *m, double atol, double rail_factor, double *atol_vec,
                        double *typical)
 {
@@ -345,15 +359,17 @@ void model3d_fe_scales(const struct model3d *m, double atol, double rail_factor,
     int n = t->n_dof;
     model3d_scales(atol, atol_vec, typical);
     for (int i = 0; i < n; i++) {
-        double a = rail_factor * atol;
+        double a = rail_factor * atol, rate = 1000.0;
         if (i < t->n_rail_dof) {
-            if (i % TRACK_FE_NODE_DOF == TRACK_FE_PHI)
+            if (i % TRACK_FE_NODE_DOF == TRACK_FE_PHI) {
                 a = atol / 0.1;
+                rate *= ROLL_RATE_FACTOR;
+            }
         } else if ((i - t->n_rail_dof) % TRACK_FE_SLAB_DOF >= 2) {
             a = rail_factor * atol / 2.5;
         }
         atol_vec[MODEL3D_NY + i] = a;
-        atol_vec[MODEL3D_NY + n + i] = 1000.0 * a;
+        atol_vec[MODEL3D_NY + n + i] = rate * a;
         typical[MODEL3D_NY + i] = 1e-4;
         typical[MODEL3D_NY + n + i] = 1e-2;
     }

@@ -26,8 +26,7 @@
  *   bump_stop            rubber | steel | none (default: the params file)
  *   wheel_profile, rail_profile, tread, relative_roll  as solver_2d.c
  *   events               on (default) | off: CVODE restarts at contact and stop events
- *   max_order            CVODE's BDF order limit 1 ... 5 (default 2 on the rigid and lumped
- *                        tracks, MAX_ORDER_DEFAULT; CVODE's 5 on the FE track)
+ *   max_order            CVODE's BDF order limit 1 ... 5 (default 2, MAX_ORDER_DEFAULT)
  *   initial_lateral_m    initial lateral offset of every wheelset (stability checks)
  *   vertical             a vertical record (manifest or file), scaled as the horizontal
  *                        one; or vertical_ratio, the vertical as R times the horizontal
@@ -88,7 +87,7 @@ struct keys3d {
     double initial_lateral_m, irr_peak_mm;   /* NAN with irr_peak_given: none */
     int irr_peak_given;
     int irregularity, earthquake, events;
-    long max_order;     /* 0: the track's default (MAX_ORDER_DEFAULT, or CVODE's 5 on fe) */
+    long max_order;     /* 0: MAX_ORDER_DEFAULT */
     struct model3d_options opt;
 };
 
@@ -283,8 +282,20 @@ static int sample3d(double t, const double *y, void *user)
  * at both), with 28,342 steps against 15,004. On the lumped track order 2 changes the
  * indices by 0.1-0.5 % (El Centro 0.1 g at rest; State A at 300 km/h, 27 s: max Q/P 0.7024
  * -> 0.7030, the 0.05 s value 0.2190 -> 0.2187) and takes half the steps (345k -> 170k, CPU
- * 19.7 -> 11.7 s). The FE track keeps CVODE's 5 (not yet measured at order 2). */
+ * 19.7 -> 11.7 s). On the FE track (State A at 300 km/h, El Centro 0.1 g, 3 s) order 2
+ * takes 27,088 steps and 3,770 Jacobians against order 5's 25,014 and 4,300, the indices
+ * within 0.15 % of each other; with the rails' roll-rate tolerance (model3d_fe_scales)
+ * and FE_NEWTON_ITERS 19,473 steps against order 5's 22,086. Over the 27 s run: 172,245
+ * steps and 29,058 Jacobians against 214,872 and 27,499 at order 5 before, 286 against
+ * 303 s CPU side by side; max Q/P 0.4163 / 0.4167, its 0.05 s value 0.1982 / 0.1982,
+ * Delta P / Pbar 0.4596 / 0.4599. */
 #define MAX_ORDER_DEFAULT 2
+/* Newton iterations per step on the FE track (CVODE's default 3): the Jacobian's coupling
+ * of each wheel to the rail nodes ages with the travel (JAC_AGE_ELEMENTS), the iteration
+ * then converges more slowly, and a failure costs a fresh Jacobian, a factorisation and a
+ * step cut to a quarter: over those 3 s five iterations cut the convergence failures from
+ * 3,048 to 1,727 and the setups from 7,145 to 5,098 (four: 1,848; eight: 1,693). */
+#define FE_NEWTON_ITERS 5
 /* On the FE track at speed the Jacobian's coupling of each wheel to the rail nodes moves
  * with the wheel (the shape functions' weights: a quarter element changes the nearer
  * node's Hermite weight from 1 to 0.84), and the wheel-rail contact is stiffer than the
@@ -497,7 +508,8 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
     struct integrator_options o = {
         .t0 = 0, .t_end = t_end, .rtol = k->rtol, .dt_s = k->dt_s, .sample_dt_s = k->sample_dt_s,
         .max_step_s = solver_keys_max_step(m->ground),
-        .max_order = k->max_order ? (int)k->max_order : fe ? 0 : MAX_ORDER_DEFAULT,
+        .max_order = k->max_order ? (int)k->max_order : MAX_ORDER_DEFAULT,
+        .max_nonlin_iters = fe ? FE_NEWTON_ITERS : 0,
         .sample = sample3d, .sample_user = r,
         .reinit_at_roots = k->events, .remap = fe && m->speed_m_s > 0 ? remap3d : NULL,
         .remap_dt_s = fe && m->speed_m_s > 0 ? m->fe.slab_length_m / m->speed_m_s : 0,

@@ -15,6 +15,8 @@
  * on the FE track the rails' roll at the vehicle's tolerance, the linear systems reduced
  * by their kinematic rows and the Jacobian refreshed every half element of travel (landed
  * just before 7); 8: relative_roll = exact the default of every params file, and a run
- * under first_order stops once a wheel rolls beyond 1 mrad relative to its rail */
-#define RQ_SOLVER_VERSION "solver-8"
+ * under first_order stops once a wheel rolls beyond 1 mrad relative to its rail; 9: the
+ * FE track at BDF order 2, five Newton iterations a step and the rails' roll rates at ten
+ * times their tolerance */
+#define RQ_SOLVER_VERSION "solver-9"
 #endif

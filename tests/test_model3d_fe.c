@@ -310,6 +310,30 @@ static void test_tolerances(void)
        tight.max_qp, 100 * d_qp, def.max_qp_005, tight.max_qp_005, 100 * d_005, def.steps, tight.steps);
 }
 
+/* The same over 1 s, through the strong motion's first peaks (El Centro cut to 1 s and
+ * scaled to 0.1 g; max Q/P at 0.65 s), where the rails' roll rates at ten times their
+ * tolerance (model3d_fe_scales) and five Newton iterations a step cut the steps at BDF
+ * order 2 from 8,583 to 6,221: max Q/P and Delta P / Pbar within 1 % of rtol 1e-7 / atol
+ * 1e-9 (0.01 % and 0.08 % when measured). The
+ * 0.05 s value is printed, not asserted: its largest window there begins at 0.62 s or,
+ * when a sample in it is lifted, at 0.60 s (0.147 or 0.128); the default and rtol 1e-8
+ * / atol 1e-10 give 0.1474 / 0.1475, rtol 1e-7 / atol 1e-9 0.128. */
+static void test_tolerances_1s(void)
+{
+    struct peaks def, tight;
+    int a = solve(&def, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
+                  "speed_kmh=300", "duration_s=1", NULL);
+    int b = solve(&tight, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
+                  "speed_kmh=300", "duration_s=1", "rtol=1e-7", "atol=1e-9", NULL);
+    double d_qp = fabs(def.max_qp / tight.max_qp - 1);
+    double d_unl = fabs(def.max_unloading / tight.max_unloading - 1);
+    ok(a == 0 && b == 0 && d_qp < 0.01 && d_unl < 0.01,
+       "State A, 300 km/h, 1 s: default tolerances against tenfold tighter: max Q/P %.4f / %.4f "
+       "(%.2f %%), Delta P / Pbar %.4f / %.4f (%.2f %%); 0.05 s value %.4f / %.4f; %.0f / %.0f "
+       "steps", def.max_qp, tight.max_qp, 100 * d_qp, def.max_unloading, tight.max_unloading,
+       100 * d_unl, def.max_qp_005, tight.max_qp_005, def.steps, tight.steps);
+}
+
 int main(void)
 {
     test_static();
@@ -318,5 +342,6 @@ int main(void)
     test_runs();
     test_window();
     test_tolerances();
+    test_tolerances_1s();
     return tap_done();
 }
