@@ -258,35 +258,40 @@ static int emit_samples(void *mem, const struct integrator_options *opt, double 
     }
 }
 
-/* KLU's share of the run: the linear solver's setup (factorisation) and solve timed in
- * process CPU time by wrappers around SUNLinSol_KLU's own operations, kept here while
- * one run is in progress (the program runs one integration at a time). */
+/* KLU's share of the run: the linear solver's setups (factorisations) and solves timed by
+ * wrappers around SUNLinSol_KLU's own operations, kept here while one run is in progress
+ * (the program runs one integration at a time). They read the monotonic clock (vDSO, tens
+ * of ns): the process CPU clock is a system call, and reading it twice per solve cost
+ * the 2D model 9 % of its CPU, more than its KLU solves. The KLU time in CPU seconds is
+ * the wall time in KLU times the run's CPU over wall time: preemption stretches every
+ * interval alike, so the share is kept on a shared machine. */
 static struct {
     int (*setup)(SUNLinearSolver, SUNMatrix);
     int (*solve)(SUNLinearSolver, SUNMatrix, N_Vector, N_Vector, realtype);
-    double cpu_s;
+    double wall_s;                  /* monotonic seconds inside KLU */
+    double run_wall0, run_cpu0;     /* the clocks when the run began */
 } klu_clock;
 
-static double process_cpu_s(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static int timed_setup(SUNLinearSolver S, SUNMatrix A)
 {
-    double t0 = process_cpu_s();
+    double t0 = clock_s(CLOCK_MONOTONIC);
     int rc = klu_clock.setup(S, A);
-    klu_clock.cpu_s += process_cpu_s() - t0;
+    klu_clock.wall_s += clock_s(CLOCK_MONOTONIC) - t0;
     return rc;
 }
 
 static int timed_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
 {
-    double t0 = process_cpu_s();
+    double t0 = clock_s(CLOCK_MONOTONIC);
     int rc = klu_clock.solve(S, A, x, b, tol);
-    klu_clock.cpu_s += process_cpu_s() - t0;
+    klu_clock.wall_s += clock_s(CLOCK_MONOTONIC) - t0;
     return rc;
 }
 
@@ -294,9 +299,19 @@ static void time_klu(SUNLinearSolver ls)
 {
     klu_clock.setup = ls->ops->setup;
     klu_clock.solve = ls->ops->solve;
-    klu_clock.cpu_s = 0;
+    klu_clock.wall_s = 0;
+    klu_clock.run_wall0 = clock_s(CLOCK_MONOTONIC);
+    klu_clock.run_cpu0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
     ls->ops->setup = timed_setup;
     ls->ops->solve = timed_solve;
+}
+
+/* KLU's CPU seconds so far: its wall time times the run's CPU / wall ratio (at most 1) */
+static double klu_cpu_s(void)
+{
+    double wall = clock_s(CLOCK_MONOTONIC) - klu_clock.run_wall0;
+    double cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - klu_clock.run_cpu0;
+    return wall > 0 ? klu_clock.wall_s * fmin(1.0, cpu / wall) : klu_clock.wall_s;
 }
 
 /* The counters since the last CVodeInit / CVodeReInit, added to *st (which a restart
@@ -319,7 +334,7 @@ static int collect_stats(void *mem, struct cv_user *u, struct integrator_stats *
     st->error_fails += efails;
     st->rhs_evals = u->rhs_calls;
     st->colours = u->n_colours;
-    st->klu_cpu_s = klu_clock.cpu_s;
+    st->klu_cpu_s = klu_cpu_s();
     return RQ_OK;
 }
 
