@@ -123,8 +123,16 @@ fragility: deps
 	$(BUILD)/railquake plan jobs/fragility.campaign
 	$(BUILD)/railquake run fragility; status=$$?; $(BUILD)/railquake reduce fragility && exit $$status
 
-# The 3D superposition campaign (jobs/paper3d.campaign: El Centro 0.1 g, States A, B, C
-# at 0-300 km/h on the 3D model; about 40 s of CPU) into results/paper3d/.
+# The paper's Table 6 on the 3D model (jobs/table6.campaign: El Centro 0.1 g, C at rest,
+# A and B at 100-300 km/h; 7 jobs, about a minute of CPU) into results/table6/.
+table6: deps
+	$(MAKE) all
+	$(BUILD)/railquake plan jobs/table6.campaign
+	$(BUILD)/railquake run table6; status=$$?; $(BUILD)/railquake reduce table6 && exit $$status
+
+# The paper's 3D campaign on the design's grid (jobs/paper3d.campaign: six records x ten
+# PGA levels, A at 100-300 km/h, B at 100-400 km/h, C at rest, three seeds; 618 jobs) into
+# results/paper3d/.
 paper3d: deps
 	$(MAKE) all
 	$(BUILD)/railquake plan jobs/paper3d.campaign
@@ -195,6 +203,6 @@ install: $(BUILD)/railquake
 clean:
 	rm -rf build build-asan build-fuzz
 
-.PHONY: all tests check asan fuzz fuzz-build bench deps test demo paper paper3d fragility limitcurve \
+.PHONY: all tests check asan fuzz fuzz-build bench deps test demo paper paper3d table6 fragility limitcurve \
         sensitivity vertical paper-gap limitcurve3d install clean
 .DELETE_ON_ERROR:

@@ -260,6 +260,41 @@ static const struct axis_spec *find_axis(const char *key)
     return NULL;
 }
 
+/* A state-scoped axis key "AXIS.S" (AXIS one of records, pga_g, pga_gal, speeds_kmh,
+ * seeds; S one of A, B, C): its spec, and the state into state[2]; NULL if not one. */
+static const struct axis_spec *scoped_axis(const char *key, char state[2])
+{
+    const char *dot = strrchr(key, '.');
+    if (!dot || strlen(dot) != 2 || !strchr("ABC", dot[1]))
+        return NULL;
+    for (size_t i = 0; i < sizeof axis_specs / sizeof axis_specs[0]; i++) {
+        const struct axis_spec *sp = &axis_specs[i];
+        if (strcmp(sp->job_key, "params") && strcmp(sp->job_key, "state") &&
+            strlen(sp->campaign_key) == (size_t)(dot - key) &&
+            !strncmp(key, sp->campaign_key, (size_t)(dot - key))) {
+            state[0] = dot[1];
+            state[1] = '\0';
+            return sp;
+        }
+    }
+    return NULL;
+}
+
+static int parse_scoped(struct campaign *c, const struct axis_spec *sp, const char *state,
+                        const struct kv_entry *e)
+{
+    for (size_t i = 0; i < c->n_axes; i++)
+        if (c->axes[i].state && !strcmp(c->axes[i].state, state) &&
+            (!strcmp(c->axes[i].key, sp->job_key) ||
+             (!strncmp(c->axes[i].key, "pga_", 4) && !strncmp(sp->job_key, "pga_", 4))))
+            return error_input(c->path, e->line, "%s: State %s has this axis already", e->key, state);
+    int rc = parse_axis(c, sp->job_key, sp, e);
+    if (rc < 0)
+        return rc;
+    c->axes[c->n_axes - 1].state = strdup(state);
+    return c->axes[c->n_axes - 1].state ? RQ_OK : error_run("out of memory");
+}
+
 static int unknown_key(const struct campaign *c, const struct kv_entry *e)
 {
     const char *names[sizeof axis_specs / sizeof axis_specs[0] + 8] = {
@@ -273,8 +308,8 @@ static int unknown_key(const struct campaign *c, const struct kv_entry *e)
         return error_input(c->path, e->line, "unknown key '%s' (did you mean '%s'?)", e->key, near);
     return error_input(c->path, e->line, "unknown key '%s' (expected name, records, pga_g or"
                        " pga_gal, speeds_kmh, states, seeds, model, params, duration_s,"
-                       " extend, extend_ratio, solver.KEY, vary.NAME, vary_mode, vary_samples or"
-                       " vary_seed)", e->key);
+                       " extend, extend_ratio, solver.KEY, vary.NAME, vary_mode, vary_samples,"
+                       " vary_seed, or an axis for one state such as speeds_kmh.A)", e->key);
 }
 
 /* Axes in the fixed grid order: the named ones, then options in file order. */
@@ -288,9 +323,13 @@ static int parse_entries(struct campaign *c, const struct kvfile *kv)
     }
     for (size_t i = 0; i < kv->count && rc == RQ_OK; i++) {
         const struct kv_entry *e = &kv->entries[i];
+        const struct axis_spec *scoped;
+        char state[2];
         if (find_axis(e->key))
             continue;
-        if (!strcmp(e->key, "name"))
+        if ((scoped = scoped_axis(e->key, state)) != NULL)
+            rc = parse_scoped(c, scoped, state, e);
+        else if (!strcmp(e->key, "name"))
             rc = set_scalar(c, &c->name, e);
         else if (!strcmp(e->key, "model"))
             rc = set_scalar(c, &c->model, e);
@@ -330,6 +369,125 @@ static int expand_variations(struct campaign *c, const struct kvfile *kv)
     return rc < 0 ? rc : check_grid(c, kv);
 }
 
+/* The campaign file's name of a job key's axis (records for record, ...). */
+static const char *campaign_key_of(const char *job_key)
+{
+    for (size_t i = 0; i < sizeof axis_specs / sizeof axis_specs[0]; i++)
+        if (!strcmp(job_key, axis_specs[i].job_key))
+            return axis_specs[i].campaign_key;
+    return job_key;
+}
+
+static const struct campaign_axis *axis_named(const struct campaign *c, const char *key,
+                                              const char *state)
+{
+    for (size_t i = 0; i < c->n_axes; i++) {
+        const struct campaign_axis *a = &c->axes[i];
+        int same_key = !strcmp(a->key, key) || (!strncmp(a->key, "pga_", 4) && !strncmp(key, "pga_", 4));
+        if (same_key && (state ? a->state && !strcmp(a->state, state) : !a->state))
+            return a;
+    }
+    return NULL;
+}
+
+/* Whether the 3D model's State 'state' leaves out the job key 'key' (campaign.h): B has
+ * no earthquake, C (the smooth track) no irregularity unless solver.irregularity is set. */
+static int state_drops(const struct campaign *c, const char *state, const char *key)
+{
+    if (strcmp(c->model, "3d"))
+        return 0;
+    if (!strcmp(state, "B"))
+        return !strcmp(key, "record") || !strncmp(key, "pga_", 4) || !strcmp(key, "vertical");
+    return !strcmp(state, "C") && !strcmp(key, "seed") && !axis_named(c, "irregularity", NULL);
+}
+
+/* Block b's axes for state value s of the states axis *st: the common axes in grid
+ * order, each replaced by the state's own axis of that key, and the state's own axes
+ * without a common one after them; the states axis narrowed to s. */
+static int block_build(struct campaign *c, const struct campaign_axis *st, size_t s, struct campaign_block *b)
+{
+    const char *state = st->values[s];
+    b->axes = calloc(c->n_axes, sizeof *b->axes);
+    if (!b->axes)
+        return error_run("out of memory");
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < c->n_axes; i++) {
+            const struct campaign_axis *a = &c->axes[i], *own;
+            if (pass == 0 ? a->state != NULL : !a->state || strcmp(a->state, state))
+                continue;
+            if (state_drops(c, state, a->key)) {
+                if (a->state)
+                    return error_input(c->path, a->line, "%s.%s: on the 3D model a State %s job has"
+                                       " no %s (campaign.h)", campaign_key_of(a->key), state, state, a->key);
+                continue;
+            }
+            if (pass == 1 && axis_named(c, a->key, NULL))
+                continue;   /* it replaced the common axis in pass 0 */
+            own = pass == 0 ? axis_named(c, a->key, state) : a;
+            struct campaign_axis *x = &b->axes[b->n_axes++];
+            *x = own ? *own : *a;
+            if (a == st) {
+                x->values = &st->values[s];
+                x->count = 1;
+            }
+        }
+    return RQ_OK;
+}
+
+static void blocks_release(struct campaign *c)
+{
+    for (size_t b = 0; b < c->n_blocks; b++)
+        free(c->blocks[b].axes);
+    free(c->blocks);
+    c->blocks = NULL;
+    c->n_blocks = 0;
+}
+
+/* One product per state (campaign.h) when the grid needs them; else none. */
+static int build_blocks(struct campaign *c)
+{
+    const struct campaign_axis *st = axis_named(c, "state", NULL);
+    int scoped = 0;
+    blocks_release(c);
+    for (size_t i = 0; i < c->n_axes; i++) {
+        const struct campaign_axis *a = &c->axes[i];
+        if (!a->state)
+            continue;
+        scoped = 1;
+        int listed = 0;
+        for (size_t v = 0; st && v < st->count; v++)
+            listed |= !strcmp(st->values[v], a->state);
+        if (!listed)
+            return error_input(c->path, a->line, "%s.%s: State %s is not in 'states'",
+                               campaign_key_of(a->key), a->state, a->state);
+    }
+    if (!st || (!scoped && strcmp(c->model, "3d")))
+        return RQ_OK;
+    if (!(c->blocks = calloc(st->count, sizeof *c->blocks)))
+        return error_run("out of memory");
+    c->n_blocks = st->count;
+    for (size_t s = 0; s < st->count; s++) {
+        int rc = block_build(c, st, s, &c->blocks[s]);
+        if (rc < 0)
+            return rc;
+    }
+    return RQ_OK;
+}
+
+/* The product of the axes' lengths into *n, bounded. */
+static int grid_size(const struct campaign *c, const struct campaign_axis *axes, size_t n_axes, size_t *n)
+{
+    *n = 1;
+    for (size_t i = 0; i < n_axes; i++) {
+        if (axes[i].count == 0)
+            return error_input(c->path, axes[i].line, "%s: empty list, the grid is empty", axes[i].key);
+        if (*n > CAMPAIGN_MAX_JOBS / axes[i].count)
+            return error_input(c->path, axes[i].line, "the grid has more than %d jobs", CAMPAIGN_MAX_JOBS);
+        *n *= axes[i].count;
+    }
+    return RQ_OK;
+}
+
 static int check_grid(struct campaign *c, const struct kvfile *kv)
 {
     const struct kv_entry *g = kvfile_find(kv, "pga_g"), *gal = kvfile_find(kv, "pga_gal");
@@ -339,15 +497,18 @@ static int check_grid(struct campaign *c, const struct kvfile *kv)
         return error_input(c->path, gal->line, "give pga_g or pga_gal, not both");
     if (!g && !gal)
         return error_input(c->path, 0, "missing key 'pga_g' (or 'pga_gal')");
-    c->n_jobs = 1;
-    for (size_t i = 0; i < c->n_axes; i++) {
-        if (c->axes[i].count == 0)
-            return error_input(c->path, c->axes[i].line, "%s: empty list, the grid is empty",
-                               c->axes[i].key);
-        if (c->n_jobs > CAMPAIGN_MAX_JOBS / c->axes[i].count)
-            return error_input(c->path, c->axes[i].line, "the grid has more than %d jobs",
-                               CAMPAIGN_MAX_JOBS);
-        c->n_jobs *= c->axes[i].count;
+    int rc = build_blocks(c);
+    if (rc < 0 || c->n_blocks == 0)
+        return rc < 0 ? rc : grid_size(c, c->axes, c->n_axes, &c->n_jobs);
+    c->n_jobs = 0;
+    for (size_t b = 0; b < c->n_blocks; b++) {
+        struct campaign_block *bl = &c->blocks[b];
+        if ((rc = grid_size(c, bl->axes, bl->n_axes, &bl->n_jobs)) < 0)
+            return rc;
+        bl->first = c->n_jobs;
+        if (bl->n_jobs > CAMPAIGN_MAX_JOBS - c->n_jobs)
+            return error_input(c->path, 0, "the grid has more than %d jobs", CAMPAIGN_MAX_JOBS);
+        c->n_jobs += bl->n_jobs;
     }
     return RQ_OK;
 }
@@ -406,20 +567,39 @@ fail:
     return rc;
 }
 
+void campaign_block_view(const struct campaign *c, size_t b, struct campaign *view)
+{
+    *view = *c;
+    view->axes = c->blocks[b].axes;
+    view->n_axes = c->blocks[b].n_axes;
+    view->n_jobs = c->blocks[b].n_jobs;
+    view->blocks = NULL;
+    view->n_blocks = 0;
+}
+
 int campaign_job(const struct campaign *c, size_t k, struct kvfile *job)
 {
+    const struct campaign_axis *axes = c->axes;
+    size_t n_axes = c->n_axes;
+    for (size_t b = 0; b < c->n_blocks; b++)
+        if (k >= c->blocks[b].first && k - c->blocks[b].first < c->blocks[b].n_jobs) {
+            axes = c->blocks[b].axes;
+            n_axes = c->blocks[b].n_axes;
+            k -= c->blocks[b].first;
+            break;
+        }
     memset(job, 0, sizeof *job);
+    if (n_axes > 64)
+        return error_run("too many grid axes in %s", c->path);
     job->path = strdup(c->path);
     int rc = job->path ? kvfile_set(job, "model", c->model, 0) : error_run("out of memory");
     size_t idx[64], rest = k;
-    if (c->n_axes > 64)
-        return error_run("too many grid axes in %s", c->path);
-    for (size_t i = c->n_axes; i-- > 0;) {
-        idx[i] = rest % c->axes[i].count;
-        rest /= c->axes[i].count;
+    for (size_t i = n_axes; i-- > 0;) {
+        idx[i] = rest % axes[i].count;
+        rest /= axes[i].count;
     }
-    for (size_t i = 0; i < c->n_axes && rc == RQ_OK; i++)
-        rc = kvfile_set(job, c->axes[i].key, c->axes[i].values[idx[i]], c->axes[i].line);
+    for (size_t i = 0; i < n_axes && rc == RQ_OK; i++)
+        rc = kvfile_set(job, axes[i].key, axes[i].values[idx[i]], axes[i].line);
     if (rc == RQ_OK && c->duration_s)
         rc = kvfile_set(job, "duration_s", c->duration_s, 0);
     if (rc < 0)
@@ -434,7 +614,9 @@ void campaign_release(struct campaign *c)
             free(c->axes[i].values[v]);
         free(c->axes[i].values);
         free(c->axes[i].key);
+        free(c->axes[i].state);
     }
+    blocks_release(c);
     free(c->axes);
     free(c->path);
     free(c->name);

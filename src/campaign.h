@@ -17,8 +17,16 @@
  *   vary.NAME   = LOW, HIGH            # parameter variations (variation.h): each params
  *                                      # file is followed on its axis by derived files
  *   vary_mode   = oat                  # oat | factorial | lhs (vary_samples, vary_seed)
+ *   speeds_kmh.A = 100, 200, 300       # an axis for one state only (records, pga_g or
+ *                                      # pga_gal, speeds_kmh, seeds; the state in states)
  * The grid is params x records x pga x speeds x states x seeds x each multi-valued option, in
- * that order (the last axis varies fastest). Values are normalised (numbers with
+ * that order (the last axis varies fastest). With a state-scoped axis, or on the 3D model,
+ * it is one such product per state, in the order of states: a state's own
+ * axes replace the common ones of the same key, and on the 3D model a State B job (the
+ * irregular track alone) has no record, PGA or vertical motion, and a State C job (the
+ * smooth track) no seed unless the campaign sets solver.irregularity: the same run is
+ * not planned once per motion or per seed, and a state-scoped axis of such a key is an
+ * input error. Values are normalised (numbers with
  * "%.10g"), so "0.050" and "0.05" are the same job. Any other key, a bad number or
  * range, an empty list or a grid of more than CAMPAIGN_MAX_JOBS is an input error
  * naming FILE:LINE. Paths are relative to the campaign's project directory (project.h). */
@@ -39,6 +47,14 @@ struct campaign_axis {
     char **values;
     size_t count;
     long line;          /* where the campaign file gives it */
+    char *state;        /* NULL: every state's; else the one state it is scoped to */
+};
+
+/* One state's product (campaign.h's grid): shallow copies of the axes that apply to it
+ * (their values borrowed from the campaign's), the states axis narrowed to that state. */
+struct campaign_block {
+    struct campaign_axis *axes;
+    size_t n_axes, n_jobs, first;   /* jobs first ... first + n_jobs - 1 of the grid */
 };
 
 struct campaign {
@@ -48,7 +64,9 @@ struct campaign {
     char *duration_s;       /* NULL: the record's length */
     struct campaign_axis *axes;
     size_t n_axes;
-    size_t n_jobs;          /* product of the axis lengths */
+    size_t n_jobs;          /* the product of the axis lengths, or the blocks' sum */
+    struct campaign_block *blocks;  /* one per state; n_blocks 0: the product of axes */
+    size_t n_blocks;
     struct ladder_rule extend;  /* extend.on = 0: no ladder */
     struct variation_set vary;  /* count = 0: no variation */
 };
@@ -56,6 +74,9 @@ struct campaign {
 int campaign_load(struct campaign *c, const char *path);
 /* Job k (0 <= k < n_jobs) of the grid as job keys, in a fixed order. */
 int campaign_job(const struct campaign *c, size_t k, struct kvfile *job);
+/* The grid of block b alone, as a campaign of one product (its axes borrowed from *c; not
+ * to be released): what the PGA ladder walks. */
+void campaign_block_view(const struct campaign *c, size_t b, struct campaign *view);
 void campaign_release(struct campaign *c);
 
 #endif

@@ -238,11 +238,9 @@ static int walk_curve(const struct walk *w, size_t k, size_t itop, double top_le
     }
 }
 
-int ladder_expand(const struct campaign *c, const struct queue *q, struct ladder_plan *out)
+/* The curves of one product (a campaign without blocks) into *out. */
+static int expand_grid(const struct campaign *c, const struct queue *q, struct ladder_plan *out)
 {
-    memset(out, 0, sizeof *out);
-    if (!c->extend.on)
-        return RQ_OK;
     struct walk w = {c, q, &c->extend, number_column(c->extend.index), 0, 1, 0};
     size_t a = c->n_axes;
     for (size_t i = 0; i < c->n_axes; i++)
@@ -270,6 +268,29 @@ int ladder_expand(const struct campaign *c, const struct queue *q, struct ladder
             continue;
         out->curves++;
         rc = walk_curve(&w, k, itop, top, out);
+    }
+    return rc;
+}
+
+/* A campaign's job k in a block's view is the same job (campaign_block_view), so a
+ * block's curves are those of its own product; a block without a PGA axis (the 3D
+ * model's State B) has none. */
+int ladder_expand(const struct campaign *c, const struct queue *q, struct ladder_plan *out)
+{
+    memset(out, 0, sizeof *out);
+    if (!c->extend.on)
+        return RQ_OK;
+    int rc = RQ_OK;
+    if (c->n_blocks == 0)
+        rc = expand_grid(c, q, out);
+    for (size_t b = 0; b < c->n_blocks && rc == RQ_OK; b++) {
+        struct campaign view;
+        campaign_block_view(c, b, &view);
+        int has_pga = 0;
+        for (size_t i = 0; i < view.n_axes; i++)
+            has_pga |= !strncmp(view.axes[i].key, "pga_", 4);
+        if (has_pga)
+            rc = expand_grid(&view, q, out);
     }
     if (rc < 0)
         ladder_plan_release(out);

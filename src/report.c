@@ -522,7 +522,7 @@ static void table6_ours(FILE *fp, const struct superposition *sp)
 {
     fputs("<table><tr><th>record</th><th>PGA (gal)</th><th>state</th><th>speed (km/h)</th>"
           "<th>max Q/P</th><th>max &Delta;P/P</th><th>paper: Q/P</th><th>paper: &Delta;P/P</th>"
-          "</tr>\n", fp);
+          "<th>runs</th><th>options (track, ...)</th></tr>\n", fp);
     const double target = 0.1 * REDUCE_GAL_PER_G;
     for (size_t i = 0; i < sp->nsummary; i++) {
         const struct superposition_summary *e = &sp->summary[i];
@@ -551,7 +551,9 @@ static void table6_ours(FILE *fp, const struct superposition *sp)
             }
         if (!found)
             fputs("<td></td><td></td>", fp);
-        fputs("</tr>\n", fp);
+        fprintf(fp, "<td>%zu</td><td>", e->runs);
+        html(fp, e->key->options[0] ? e->key->options : "(defaults)");
+        fputs("</td></tr>\n", fp);
     }
     fputs("</table>\n", fp);
 }
@@ -572,7 +574,7 @@ static void section_superposition(FILE *fp, const struct report_input *in)
         fputs(". To fill it, run the same records and PGA in States A, B and C at the same "
               "speeds on the 3D model (<code>model = 3d</code>, <code>states = A, B, C</code>, "
               "<code>speeds_kmh = ...</code>): <code>make paper3d</code> runs such a "
-              "campaign.</p>\n", fp);
+              "campaign, <code>make table6</code> the paper's Table 6 alone.</p>\n", fp);
     } else {
         fputs("<table><tr><th>record</th><th>PGA (gal)</th><th>speed (km/h)</th>"
               "<th>Q/P A</th><th>B</th><th>C</th><th>B + C</th><th>|A &minus; (B + C)|</th>"

@@ -10,9 +10,11 @@
 
 static int same_level(double a, double b) { return fabs(a - b) <= 1e-9 * fmax(1.0, fabs(a)); }
 
+/* The same vehicle and solver: model, params and options (reduce.h), so an A on one
+ * track is never paired with a B or C on another (solver.track = lumped, fe). */
 static int same_set(const struct reduce_row *x, const struct reduce_row *y)
 {
-    return !strcmp(x->p.model, y->p.model) && !strcmp(x->params, y->params);
+    return reduce_set_cmp(x, y) == 0;
 }
 
 static const struct reduce_row *find_c(const struct reduce_set *s, const struct reduce_row *a)
@@ -121,6 +123,8 @@ static int summary_cmp(const void *pa, const void *pb)
     if (c == 0)
         c = strcmp(x->key->params, y->key->params);
     if (c == 0)
+        c = strcmp(x->key->options, y->key->options);
+    if (c == 0)
         c = strcmp(x->key->p.record, y->key->p.record);
     if (c == 0)
         c = (x->pga_gal > y->pga_gal) - (x->pga_gal < y->pga_gal);
@@ -196,7 +200,7 @@ void superposition_write_csv(const struct superposition *sp, FILE *fp)
         "model", "params", "record", "pga_gal", "pga_g", "speed_kmh", "seed",
         "qp_a", "qp_b", "qp_c", "qp_b_plus_c", "qp_abs_err", "qp_rel_err",
         "unloading_a", "unloading_b", "unloading_c", "unloading_b_plus_c",
-        "unloading_abs_err", "unloading_rel_err", "job_a", "job_b", "job_c",
+        "unloading_abs_err", "unloading_rel_err", "job_a", "job_b", "job_c", "options",
     };
     for (size_t k = 0; k < sizeof header / sizeof header[0]; k++)
         csv_put_text(fp, header[k], k == 0);
@@ -221,6 +225,7 @@ void superposition_write_csv(const struct superposition *sp, FILE *fp)
         csv_put_text(fp, a->job_id, 0);
         csv_put_text(fp, b->job_id, 0);
         csv_put_text(fp, c->job_id, 0);
+        csv_put_text(fp, p->a->options, 0);
         csv_end_row(fp);
     }
 }
@@ -229,7 +234,7 @@ void superposition_write_summary_csv(const struct superposition *sp, FILE *fp)
 {
     static const char *const header[] = {
         "model", "params", "record", "pga_gal", "pga_g", "state", "speed_kmh",
-        "max_qp", "max_unloading", "runs",
+        "max_qp", "max_unloading", "runs", "options",
     };
     for (size_t k = 0; k < sizeof header / sizeof header[0]; k++)
         csv_put_text(fp, header[k], k == 0);
@@ -247,6 +252,7 @@ void superposition_write_summary_csv(const struct superposition *sp, FILE *fp)
         csv_put_number(fp, e->max_qp, 10, 0);
         csv_put_number(fp, e->max_unloading, 10, 0);
         csv_put_number(fp, (double)e->runs, 10, 0);
+        csv_put_text(fp, e->key->options, 0);
         csv_end_row(fp);
     }
 }

@@ -2,15 +2,16 @@
  *
  * State A: running at V on the irregular track under the earthquake; B: running at V,
  * irregularity only; C: stationary, earthquake only. For every State A job, its C is
- * the job of the same model, params, record and PGA in State C (preferring speed 0),
- * and its B the State B job of the same model, params and speed (and seed, when both
+ * the job of the same model, params, options (reduce.h: the track, ...), record and PGA
+ * in State C (preferring speed 0), and its B the State B job of the same model, params,
+ * options and speed (and seed, when both
  * job files give one), preferring one with the same record and PGA: B has no earthquake,
  * so any B at that speed will do. The pair compares the peaks:
  *   B + C = max_B + max_C,  abs_err = |A - (B + C)|,  rel_err = abs_err / |A|
  * for max Q/P and for max dP/P. The static Q/P of a coned tread (about 0.025 for 1:40)
  * is in every state's total, so B + C counts it twice; the paper's Table 6 compares the
  * totals, and so do we.
- * The Table 6 summary: per (model, params, record, PGA) with at least one pair, the
+ * The Table 6 summary: per (model, params, options, record, PGA) with at least one pair, the
  * State C row (its speed, 0 km/h) and per speed the B and A rows, each the largest peak
  * over the pairs' runs. The pairs borrow the reduce_set's rows: release them first. */
 #ifndef RQ_SUPERPOSITION_H

@@ -62,4 +62,35 @@ done
 rq reduce low >low.out 2>&1
 check "at the lowest level: said so" grep -q 'at most 9.8 gal' low.out
 check "at the lowest level: status in thresholds.csv" grep -q '^governing,2d,,x.rec,max_qp,0.2,at lowest level,9.80665,' results/low/thresholds.csv
+# two tracks (solver.track = lumped, fe): A pairs only with the B and C of its own track
+mkdir -p results/tr/jobs jobs/tr/queue/done
+n=0
+for t in lumped fe; do
+    off=0
+    [ $t = fe ] && off=1
+    for st in C B A; do
+        n=$((n + 1))
+        id=$(printf 'j%015x' $n)
+        case $st in
+            C) rec=x.rec g=0.1 gal=98.0665 v=0 qp=$((1 + off)) seed="" ;;
+            B) rec="" g="" gal="" v=300 qp=$((2 + 2 * off)) seed="seed = 1" ;;
+            A) rec=x.rec g=0.1 gal=98.0665 v=300 qp=$((3 + 3 * off)) seed="seed = 1" ;;
+        esac
+        printf 'job_id,model,state,record,pga_g,pga_gal,speed_kmh,max_qp,max_unloading\r\n%s,3d,%s,%s,%s,%s,%s,0.%s,0\r\n' \
+            "$id" $st "$rec" "$g" "$gal" $v $qp >results/tr/jobs/$id.csv
+        printf 'model = 3d\nstate = %s\ntrack = %s\n%s\n' $st $t "$seed" >jobs/tr/queue/done/$id.job
+    done
+done
+rq reduce tr >tr.out 2>&1
+check "two tracks: exit 0" [ $? -eq 0 ]
+tr -d '\r' <results/tr/superposition.csv >trs.csv
+check "two tracks: one A, B, C set per track, each within its track (A = B + C exactly)" awk -F, '
+    NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    { n++; if ($h["qp_abs_err"] > 1e-12) bad = 1; seen[$h["options"]] = $h["qp_a"] }
+    END { exit bad || n != 2 || seen["track=lumped"] != 0.3 || seen["track=fe"] != 0.6 }' trs.csv
+tr -d '\r' <results/tr/table6.csv >trt.csv
+check "two tracks: table6.csv has C, B, A per track, named in its options column" \
+    sh -c "[ \$(grep -c ',track=fe\$' trt.csv) -eq 3 ] && [ \$(grep -c ',track=lumped\$' trt.csv) -eq 3 ]"
+check "two tracks: the report's Table 6 names each track" \
+    sh -c "grep -q '<td>track=fe</td>' results/tr/report.html && grep -q '<td>track=lumped</td>' results/tr/report.html"
 done_testing

@@ -52,6 +52,16 @@ bad 3 "key 'records' given twice" "records = sine:5:2" "records = sine:5:1"
 bad 3 "has more than 1000000 values" "records = sine:5:2" "pga_gal = 0:0.000001:4"
 bad 4 "the grid has more than 1000000 jobs" "records = sine:5:2" "pga_g = 0:0.001:1" \
     "seeds = 1:1:1000"
+bad 4 "speeds_kmh.A: State A is not in 'states'" "records = sine:5:2" "pga_g = 0.05" "speeds_kmh.A = 100"
+bad 5 "seeds.B: State B is not in 'states'" "records = sine:5:2" "pga_g = 0.05" "states = A, C" "seeds.B = 1"
+bad 5 "pga_gal.A: State A has this axis already" "records = sine:5:2" "pga_g = 0.05" "pga_g.A = 0.1" "pga_gal.A = 50"
+bad 5 "speeds_kmh: -1 is outside 0 ... 600" "records = sine:5:2" "pga_g = 0.05" "states = A" "speeds_kmh.A = -1"
+bad 4 "unknown key 'speeds_kmh.D'" "records = sine:5:2" "pga_g = 0.05" "speeds_kmh.D = 100"
+# on the 3D model a State B job has no motion: a record of its own is a contradiction
+printf 'model = 3d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B\nrecords.B = sine:5:1\nduration_s = 4\n' >jobs/b3.campaign
+rq plan jobs/b3.campaign >o 2>e
+check "3D: records.B is refused (exit 2, FILE:LINE: a State B job has no record)" \
+    sh -c "[ $? -eq 2 ] && grep -qF 'jobs/b3.campaign:5: error: records.B: on the 3D model a State B job has no record' e && [ ! -e jobs/b3 ]"
 
 rq plan jobs/none.campaign >o 2>e
 check "a missing campaign file: exit 2 naming it" sh -c "[ $? -eq 2 ] && grep -q 'jobs/none.campaign: error: cannot open' e"

@@ -62,6 +62,17 @@ check "... 'not reached' up to the cap, 39.2 gal" \
     sh -c "tr -d '\r' <results/c/thresholds.csv | awk -F, '\$1 == \"record\" && \$5 == \"max_qp\" && \$6 == 0.2 { if (\$7 != \"not reached\" || \$14 < 39.2 || \$14 > 39.3) bad = 1; n++ } END { exit bad || n != 2 }'"
 cd ..
 
+# one product per state (a state's own PGA list): the ladder walks each state's curves
+mkdir s && cd s && mkdir jobs
+printf 'name = s\nmodel = test\nrecords = sine:5:1\npga_g = 0.01:0.01:0.03\nstates = A, C\npga_g.A = 0.02:0.01:0.04\nspeeds_kmh.A = 100\nextend = max_qp >= 0.2, pga_g <= 0.3\n' >jobs/s.campaign
+rq plan jobs/s.campaign >plan.out 2>&1
+check "states with their own axes: 6 grid jobs, 2 curves (A at 0.02-0.04 g, C at 0.01-0.03 g)" \
+    sh -c "grep -q '2 curves: 0 reached' plan.out && [ \$(ls jobs/s/queue/pending | wc -l) -eq 6 ]"
+rq run s -j 2 --quiet >/dev/null 2>&1
+check "... each curve laddered from its own top level to 0.05 g or above: A 0.048, 0.0576; C 0.036, 0.0432, 0.05184" \
+    sh -c "[ \$(ls jobs/s/queue/done | wc -l) -eq 11 ] && grep -l '^pga_g = 0.0576$' jobs/s/queue/done/*.job | xargs grep -q '^state = A$' && grep -l '^pga_g = 0.05184$' jobs/s/queue/done/*.job | xargs grep -q '^state = C$'"
+cd ..
+
 printf 'records = sine:5:1\npga_g = 0.01\nextend = max_qp > 0.2\n' >jobs/bad.campaign
 rq plan jobs/bad.campaign >/dev/null 2>err
 check "a malformed extend: exit 2" [ $? -eq 2 ]

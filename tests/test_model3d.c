@@ -777,7 +777,7 @@ static void test_speed_smooth_sine(void)
 }
 
 /* States A, B, C at 300 km/h under a 0.1 g sine (the records are not needed), on the
- * class-6 track at the paper's +-4 mm (jobs/paper3d.campaign): the Table 6 figures of
+ * class-6 track at the paper's +-4 mm (jobs/table6.campaign): the Table 6 figures of
  * this model. */
 static void test_superposition(void)
 {

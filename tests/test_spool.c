@@ -74,6 +74,57 @@ static void test_campaign(void)
     ok(campaign_load(&c, "bad.campaign") == RQ_ERR_INPUT, "an unknown key is an input error");
 }
 
+/* Count the jobs of state st in the grid, and whether each has (1) or lacks (0) the keys. */
+static size_t count_state(const struct campaign *c, const char *st, const char *key, int has)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < c->n_jobs; k++) {
+        struct kvfile kv;
+        if (campaign_job(c, k, &kv) != RQ_OK)
+            return 0;
+        if (!strcmp(value(&kv, "state"), st) && (kvfile_find(&kv, key) != NULL) == has)
+            n++;
+        kvfile_release(&kv);
+    }
+    return n;
+}
+
+/* The 3D model's grid per state: B has no motion, C (the smooth track) no seed, and a
+ * state's own axis replaces the common one. */
+static void test_campaign_states(void)
+{
+    struct campaign c;
+    write_file("s.campaign", "model = 3d\nrecords = sine:5:2, sine:5:1\npga_g = 0.05, 0.1\n"
+                             "states = A, B, C\nspeeds_kmh = 100, 300\nspeeds_kmh.C = 0\n"
+                             "seeds = 1:1:2\nduration_s = 4\n");
+    ok(campaign_load(&c, "s.campaign") == RQ_OK && c.n_blocks == 3, "a 3D campaign has one product per state");
+    ok(c.n_jobs == 16 + 4 + 4, "A: 2 records x 2 PGA x 2 speeds x 2 seeds, B: 2 speeds x 2 seeds,"
+       " C: 2 records x 2 PGA at rest (%zu jobs)", c.n_jobs);
+    ok(count_state(&c, "B", "record", 0) == 4 && count_state(&c, "B", "pga_g", 0) == 4 &&
+       count_state(&c, "B", "seed", 1) == 4, "State B jobs carry no record and no PGA, a seed each");
+    ok(count_state(&c, "C", "seed", 0) == 4, "State C jobs (the smooth track) carry no seed");
+    struct kvfile kv;
+    ok(campaign_job(&c, c.n_jobs - 1, &kv) == RQ_OK && !strcmp(value(&kv, "state"), "C") &&
+       !strcmp(value(&kv, "speed_kmh"), "0") && !strcmp(value(&kv, "duration_s"), "4"),
+       "C's own speeds_kmh replaces the common one");
+    kvfile_release(&kv);
+    campaign_release(&c);
+    write_file("s2.campaign", "model = 3d\nrecords = sine:5:2\npga_g = 0.05\nstates = C\n"
+                             "seeds = 1:1:3\nsolver.irregularity = on\n");
+    ok(campaign_load(&c, "s2.campaign") == RQ_OK && c.n_jobs == 3,
+       "with solver.irregularity a State C job keeps its seed (3 jobs)");
+    campaign_release(&c);
+    write_file("s3.campaign", "model = test\nrecords = sine:5:2\npga_g = 0.05\nstates = A, C\n"
+                             "seeds = 1:1:3\npga_g.A = 0.1, 0.2\n");
+    ok(campaign_load(&c, "s3.campaign") == RQ_OK && c.n_jobs == 6 + 3,
+       "model=test: a state's own PGA list (A: 2 x 3 seeds, C: 3 seeds)");
+    campaign_release(&c);
+    write_file("s4.campaign", "model = test\nrecords = sine:5:2\npga_g = 0.05\nstates = A, C\n");
+    ok(campaign_load(&c, "s4.campaign") == RQ_OK && c.n_blocks == 0 && c.n_jobs == 2,
+       "without a state's own axis, off the 3D model, the grid is one product");
+    campaign_release(&c);
+}
+
 static void test_journal(void)
 {
     struct journal j;
@@ -256,6 +307,7 @@ int main(void)
         return 1;
     }
     test_campaign();
+    test_campaign_states();
     test_journal();
     test_queue();
     test_child();
