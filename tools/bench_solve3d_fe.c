@@ -3,9 +3,10 @@
  * irregularity sample), and one at rest (State C), each once (a run takes minutes).
  * Goals (the issue): State A <= 18 s CPU on one core (1.5 times real time), <= 256 MB
  * peak RSS; prints KLU's share of the CPU, the steps and the estimated wall time of the
- * paper's 3D campaign on the design's grid with one seed on two cores (goal <= 1 h):
- * six records x ten PGA levels x State A at 100, 200, 300 km/h, State B at 100, 200,
- * 300, 400 km/h, State C at rest x ten levels, every A and B job costed as the 300 km/h
+ * paper's 3D campaign on the design's grid with one seed on two cores (goal <= 1 h), as
+ * jobs/paper3d.campaign: six records x ten PGA levels x State A at 100, 200, 300 km/h,
+ * State B at 100, 200, 250, 300, 350, 400 km/h (no motion: one per speed), State C at
+ * rest x six records x ten levels, every A and B job costed as the 300 km/h
  * one (an upper bound: the element-crossing rate, and so the steps, fall with speed).
  * Skips without the record (../shared/records or records/). */
 #include "job.h"
@@ -55,7 +56,7 @@ int main(void)
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     double rss = (double)ru.ru_maxrss / 1024.0;
-    double campaign_h = ((6 * 10 * 3 + 4) * ta + 6 * 10 * tc) / 2 / 3600;
+    double campaign_h = ((6 * 10 * 3 + 6) * ta + 6 * 10 * tc) / 2 / 3600;
     printf("solve3d_fe: 27 s State A at 300 km/h on the FE track (%.0f states, %.0f nonzeros, "
            "KLU fill AMD %.0f, COLAMD %.0f): %.1f s CPU (goal <= 18 s: %s), peak RSS %.1f MB "
            "(goal <= 256 MB: %s), KLU %.0f %% of the CPU; CVODE %.0f steps, %.0f rhs, %.0f "
@@ -63,7 +64,7 @@ int main(void)
            ta, ta <= 18 ? "met" : "NOT met", rss, rss <= 256 ? "met" : "NOT met",
            100 * pa.klu_cpu_s / ta, pa.steps, pa.rhs_evals, pa.jac_evals, pa.max_qp);
     printf("solve3d_fe: State C at rest, 27 s: %.1f s CPU, %.0f steps; the paper's 3D campaign "
-           "(244 jobs, one seed) on two cores: %.1f h estimated (goal <= 1 h: %s)\n", tc, pc.steps,
+           "(246 jobs, one seed) on two cores: %.1f h estimated (goal <= 1 h: %s)\n", tc, pc.steps,
            campaign_h, campaign_h <= 1 ? "met" : "NOT met");
     return 0;
 }
