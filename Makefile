@@ -123,8 +123,9 @@ fragility: deps
 	$(BUILD)/railquake plan jobs/fragility.campaign
 	$(BUILD)/railquake run fragility; status=$$?; $(BUILD)/railquake reduce fragility && exit $$status
 
-# The paper's Table 6 on the 3D model (jobs/table6.campaign: El Centro 0.1 g, C at rest,
-# A and B at 100-300 km/h; 7 jobs, about a minute of CPU) into results/table6/.
+# The paper's Table 6 on the 3D model for each track model (jobs/table6.campaign: El Centro
+# 0.1 g, C at rest, A and B at 100-300 km/h on the rigid, lumped and FE tracks; 21 jobs,
+# the FE ones minutes each) into results/table6/.
 table6: deps
 	$(MAKE) all
 	$(BUILD)/railquake plan jobs/table6.campaign
