@@ -68,9 +68,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fclose(fp);
     struct campaign c;
     if (campaign_load(&c, campaign_path) == 0) {
-        for (size_t k = 0; k < c.n_jobs && k < 16; k++) {
+        /* the first jobs and the last ones (the last state's grid, campaign.h) */
+        for (size_t k = 0; k < c.n_jobs && k < 32; k++) {
             struct kvfile job;
-            if (campaign_job(&c, k, &job) == 0)
+            if (campaign_job(&c, k < 16 || c.n_jobs < 32 ? k : c.n_jobs - 32 + k, &job) == 0)
                 kvfile_release(&job);
         }
         campaign_release(&c);
