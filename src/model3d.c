@@ -342,48 +342,63 @@ static double dof(const double *x, int i)
     return i >= 0 ? x[i] : 0.0;
 }
 
-/* rr = R r with R = Rz(psi) Ry(beta) Rx(phi): roll about x first, then pitch, then
- * yaw (to first order u = theta x r, the linear kinematics). */
-static void rotate(double phi, double beta, double psi, const double r[3], double rr[3])
+/* cos and sin of body b's roll, pitch (0 for a wheelset: its spin) and yaw */
+static void frame_of(const double *q, int b, struct model3d_frame *fr)
 {
-    double c = cos(phi), s = sin(phi);
-    double y1 = c * r[1] - s * r[2], z1 = s * r[1] + c * r[2];
-    c = cos(beta);
-    s = sin(beta);
-    double x2 = c * r[0] + s * z1, z2 = -s * r[0] + c * z1;
-    c = cos(psi);
-    s = sin(psi);
-    rr[0] = c * x2 - s * y1;
-    rr[1] = s * x2 + c * y1;
-    rr[2] = z2;
+    int idx[MODEL3D_DOF_PER_BODY], spin;
+    body_dofs(b, idx, &spin);
+    double a[3] = {dof(q, idx[MODEL3D_ROLL]), spin ? 0.0 : dof(q, idx[MODEL3D_PITCH]),
+                   dof(q, idx[MODEL3D_YAW])};
+    for (int k = 0; k < 3; k++) {
+        fr->c[k] = cos(a[k]);
+        fr->s[k] = sin(a[k]);
+    }
 }
 
-void model3d_rotate(const double *q, int b, const double r[3], double rr[3], int transpose)
+void model3d_frames(const double *q, struct model3d_frame fr[MODEL3D_ALL_BODIES])
 {
-    if (b < 0) {
+    for (int b = 0; b < MODEL3D_ALL_BODIES; b++)
+        frame_of(q, b, &fr[b]);
+}
+
+/* rr = R r with R = Rz(psi) Ry(beta) Rx(phi): roll about x first, then pitch, then
+ * yaw (to first order u = theta x r, the linear kinematics); f NULL: the ground. */
+static void rotate(const struct model3d_frame *f, const double r[3], double rr[3], int transpose)
+{
+    if (!f) {
         for (int i = 0; i < 3; i++)
             rr[i] = r[i];
         return;
     }
-    int idx[MODEL3D_DOF_PER_BODY], spin;
-    body_dofs(b, idx, &spin);
-    double phi = dof(q, idx[MODEL3D_ROLL]), beta = spin ? 0.0 : dof(q, idx[MODEL3D_PITCH]);
-    double psi = dof(q, idx[MODEL3D_YAW]);
+    const double *c = f->c, *s = f->s;
     if (!transpose) {
-        rotate(phi, beta, psi, r, rr);
+        double y1 = c[0] * r[1] - s[0] * r[2], z1 = s[0] * r[1] + c[0] * r[2];
+        double x2 = c[1] * r[0] + s[1] * z1, z2 = -s[1] * r[0] + c[1] * z1;
+        rr[0] = c[2] * x2 - s[2] * y1;
+        rr[1] = s[2] * x2 + c[2] * y1;
+        rr[2] = z2;
         return;
     }
     /* R^T = Rx(-phi) Ry(-beta) Rz(-psi): undo the yaw, then the pitch, then the roll */
-    double c = cos(psi), s = sin(psi);
-    double x1 = c * r[0] + s * r[1], y1 = -s * r[0] + c * r[1];
-    c = cos(beta);
-    s = sin(beta);
-    double x2 = c * x1 - s * r[2], z2 = s * x1 + c * r[2];
-    c = cos(phi);
-    s = sin(phi);
+    double x1 = c[2] * r[0] + s[2] * r[1], y1 = -s[2] * r[0] + c[2] * r[1];
+    double x2 = c[1] * x1 - s[1] * r[2], z2 = s[1] * x1 + c[1] * r[2];
     rr[0] = x2;
-    rr[1] = c * y1 + s * z2;
-    rr[2] = -s * y1 + c * z2;
+    rr[1] = c[0] * y1 + s[0] * z2;
+    rr[2] = -s[0] * y1 + c[0] * z2;
+}
+
+void model3d_rotate(const double *q, int b, const double r[3], double rr[3], int transpose)
+{
+    struct model3d_frame f;
+    if (b >= 0)
+        frame_of(q, b, &f);
+    rotate(b >= 0 ? &f : NULL, r, rr, transpose);
+}
+
+void model3d_rotate_in(const struct model3d_frame fr[MODEL3D_ALL_BODIES], int b, const double r[3],
+                       double rr[3], int transpose)
+{
+    rotate(b >= 0 ? &fr[b] : NULL, r, rr, transpose);
 }
 
 void model3d_angular_velocity(const double *v, int b, double w[3])
@@ -409,8 +424,8 @@ void model3d_add_moment(double *f, int b, const double M[3])
             f[idx[MODEL3D_ROLL + k]] += M[k];
 }
 
-void model3d_point_motion(const double *q, const double *v, int b, const double r[3],
-                          struct model3d_point *p)
+static void point_motion(const struct model3d_frame *f, const double *q, const double *v, int b,
+                         const double r[3], struct model3d_point *p)
 {
     if (b < 0) {
         for (int i = 0; i < 3; i++) {
@@ -421,8 +436,7 @@ void model3d_point_motion(const double *q, const double *v, int b, const double 
     }
     int idx[MODEL3D_DOF_PER_BODY], spin;
     body_dofs(b, idx, &spin);
-    rotate(dof(q, idx[MODEL3D_ROLL]), spin ? 0.0 : dof(q, idx[MODEL3D_PITCH]),
-           dof(q, idx[MODEL3D_YAW]), r, p->rr);
+    rotate(f, r, p->rr, 0);
     double w[3] = {dof(v, idx[MODEL3D_ROLL]), dof(v, idx[MODEL3D_PITCH]), dof(v, idx[MODEL3D_YAW])};
     double t[3] = {0, dof(q, idx[MODEL3D_Y]), dof(q, idx[MODEL3D_Z])};
     double td[3] = {0, dof(v, idx[MODEL3D_Y]), dof(v, idx[MODEL3D_Z])};
@@ -433,6 +447,21 @@ void model3d_point_motion(const double *q, const double *v, int b, const double 
         p->u[i] = t[i] + rr[i] - r[i];
         p->ud[i] = td[i] + wxr[i];
     }
+}
+
+void model3d_point_motion(const double *q, const double *v, int b, const double r[3],
+                          struct model3d_point *p)
+{
+    struct model3d_frame f;
+    if (b >= 0)
+        frame_of(q, b, &f);
+    point_motion(b >= 0 ? &f : NULL, q, v, b, r, p);
+}
+
+void model3d_point_motion_in(const struct model3d_frame fr[MODEL3D_ALL_BODIES], const double *q,
+                             const double *v, int b, const double r[3], struct model3d_point *p)
+{
+    point_motion(b >= 0 ? &fr[b] : NULL, q, v, b, r, p);
 }
 
 void model3d_point_velocity(const double *q, const double *v, int b, const double rr[3],

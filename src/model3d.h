@@ -227,13 +227,24 @@ void model3d_add_moment(double *f, int b, const double M[3]);
  * ground; the wheelset's spin excluded), and its angular velocity w (spin excluded):
  * the frame of a connector's seat. */
 void model3d_rotate(const double *q, int b, const double r[3], double rr[3], int transpose);
+/* The same from every body's cos and sin of roll, pitch and yaw, computed once per
+ * evaluation (model3d_frames): a connector's ends and seat rotate by them five times. */
+struct model3d_frame {
+    double c[3], s[3];          /* roll, pitch (0: a wheelset's spin), yaw */
+};
+void model3d_frames(const double *q, struct model3d_frame fr[MODEL3D_ALL_BODIES]);
+void model3d_point_motion_in(const struct model3d_frame fr[MODEL3D_ALL_BODIES], const double *q,
+                             const double *v, int b, const double r[3], struct model3d_point *p);
+void model3d_rotate_in(const struct model3d_frame fr[MODEL3D_ALL_BODIES], int b, const double r[3],
+                       double rr[3], int transpose);
 void model3d_angular_velocity(const double *v, int b, double w[3]);
 /* Contact of wheel 'wheel' (model3d_contact.c): adds its forces to f (wheelset and, on
- * the lumped track, rail); z its four bristles, zdot (may be NULL) their rates; o may
- * be NULL. Returns 1 when clamped by the table. */
-int model3d_contact_force(const struct model3d *m, double t, int wheel, const double *q,
-                          const double *v, const double *z, double *f, double *zdot,
-                          struct model3d_wheel *o);
+ * the lumped track, rail); fr the bodies' frames at q (model3d_frames); z its four
+ * bristles, zdot (may be NULL) their rates; o may be NULL. Returns 1 when clamped by
+ * the table. */
+int model3d_contact_force(const struct model3d *m, const struct model3d_frame *fr, double t,
+                          int wheel, const double *q, const double *v, const double *z, double *f,
+                          double *zdot, struct model3d_wheel *o);
 /* Event functions of wheel 'wheel': the penetration of its tread and flange zones (m;
  * 0 at lift-off, touch-down, flange contact). */
 void model3d_contact_events(const struct model3d *m, double t, int wheel, const double *q,

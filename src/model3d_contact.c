@@ -97,8 +97,9 @@ struct wheel_kin {
     struct model3d_point pw, pr;
 };
 
-static void wheel_kinematics(const struct model3d *m, double t, int wheel, const double *q,
-                             const double *v, struct wheel_kin *k)
+/* fr: every body's frame (model3d_frames), or NULL: the two bodies' own */
+static void wheel_kinematics(const struct model3d *m, const struct model3d_frame *fr, double t,
+                             int wheel, const double *q, const double *v, struct wheel_kin *k)
 {
     k->body = MODEL3D_WHEELSET_0 + wheel / 2;
     k->rail = MODEL3D_RAIL_BODY(wheel);
@@ -106,8 +107,13 @@ static void wheel_kinematics(const struct model3d *m, double t, int wheel, const
     double sigma = k->sigma, off = m->table.offset_m;
     double r[3] = {0, sigma * m->contact_semi_spacing_m, -m->wheel_radius_m};
     double rh[3] = {0, 0, m->rail_head_m};
-    model3d_point_motion(q, v, k->body, r, &k->pw);
-    model3d_point_motion(q, v, k->rail, rh, &k->pr);
+    if (fr) {
+        model3d_point_motion_in(fr, q, v, k->body, r, &k->pw);
+        model3d_point_motion_in(fr, q, v, k->rail, rh, &k->pr);
+    } else {
+        model3d_point_motion(q, v, k->body, r, &k->pw);
+        model3d_point_motion(q, v, k->rail, rh, &k->pr);
+    }
     double x = m->x0_m + m->speed_m_s * t + m->x_body_m[k->body], y_irr = 0, z_irr = 0;
     double fade = ramp(x, m->irr_ramp_m);
     if (m->irr && fade > 0) {
@@ -155,7 +161,7 @@ void model3d_contact_events(const struct model3d *m, double t, int wheel, const 
     struct wheel_kin k;
     struct contact_geometry geo;
     double gap, dd[3];
-    wheel_kinematics(m, t, wheel, q, v, &k);
+    wheel_kinematics(m, NULL, t, wheel, q, v, &k);
     contact_table_lookup(&m->table, k.ds, k.dphi, &geo);
     g[0] = point_exists(&geo.tread) ? contact_point_delta(&geo.tread, m->gap_ref_m, k.dz, &gap, dd)
                                     : -1.0;
@@ -172,12 +178,12 @@ void model3d_contact_events(const struct model3d *m, double t, int wheel, const 
  * contact point), times Hunt & Crossley's 1 + alpha d(delta)/dt; the tangential forces
  * (bristles or creep, longitudinal and along the point's tangent) at the contact point
  * on each body. */
-int model3d_contact_force(const struct model3d *m, double t, int wheel, const double *q,
-                          const double *v, const double *z, double *f, double *zdot,
-                          struct model3d_wheel *o)
+int model3d_contact_force(const struct model3d *m, const struct model3d_frame *fr, double t,
+                          int wheel, const double *q, const double *v, const double *z, double *f,
+                          double *zdot, struct model3d_wheel *o)
 {
     struct wheel_kin k;
-    wheel_kinematics(m, t, wheel, q, v, &k);
+    wheel_kinematics(m, fr, t, wheel, q, v, &k);
     int body = k.body, rail = k.rail;
     double sigma = k.sigma, b0 = m->contact_semi_spacing_m;
     struct contact_geometry g;

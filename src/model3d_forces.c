@@ -14,14 +14,15 @@
  * - C dd/dt, f0 the static preload. In track axes F = R_b (that), on a at its point and
  * -F on b at its point, and on b the moment F x du that the deformation's dependence on
  * the seat's rotation gives (dd/dtheta_b): the connector's net torque is zero. */
-static void springs_force(const struct model3d *m, const double *q, const double *v, double *f)
+static void springs_force(const struct model3d *m, const struct model3d_frame *fr, const double *q,
+                          const double *v, double *f)
 {
     for (int i = 0; i < m->n_springs; i++) {
         const struct model3d_spring *s = &m->springs[i];
         struct model3d_point a, b;
         double du[3], dv[3], w[3], d[3], dd[3], fl[3], F[3], G[3], M[3];
-        model3d_point_motion(q, v, s->a, s->ra, &a);
-        model3d_point_motion(q, v, s->b, s->rb, &b);
+        model3d_point_motion_in(fr, q, v, s->a, s->ra, &a);
+        model3d_point_motion_in(fr, q, v, s->b, s->rb, &b);
         model3d_angular_velocity(v, s->b, w);
         for (int c = 0; c < 3; c++)
             du[c] = a.u[c] - b.u[c];
@@ -29,11 +30,11 @@ static void springs_force(const struct model3d *m, const double *q, const double
                          w[0] * du[1] - w[1] * du[0]};
         for (int c = 0; c < 3; c++)
             dv[c] = a.ud[c] - b.ud[c] - wxd[c];
-        model3d_rotate(q, s->b, du, d, 1);
-        model3d_rotate(q, s->b, dv, dd, 1);
+        model3d_rotate_in(fr, s->b, du, d, 1);
+        model3d_rotate_in(fr, s->b, dv, dd, 1);
         for (int c = 0; c < 3; c++)
             fl[c] = s->f0[c] - (s->k[c] * d[c] + s->c[c] * dd[c]);
-        model3d_rotate(q, s->b, fl, F, 0);
+        model3d_rotate_in(fr, s->b, fl, F, 0);
         for (int c = 0; c < 3; c++)
             G[c] = -F[c];
         M[0] = F[1] * du[2] - F[2] * du[1];
@@ -118,10 +119,12 @@ int model3d_forces(const struct model3d *m, double t, const double *y, double ag
     for (int i = 0; i < MODEL3D_NQ; i++)
         f[i] = -m->weight[i];
     base_force(m, ag, az, f);
-    springs_force(m, q, v, f);      /* the fasteners too, on the lumped track */
+    struct model3d_frame fr[MODEL3D_ALL_BODIES];
+    model3d_frames(q, fr);
+    springs_force(m, fr, q, v, f);  /* the fasteners too, on the lumped track */
     stops_force(m, q, v, f);
     for (int w = 0; w < MODEL3D_WHEELS; w++)
-        clamped |= model3d_contact_force(m, t, w, q, v, z + 4 * w, f, zdot ? zdot + 4 * w : NULL,
+        clamped |= model3d_contact_force(m, fr, t, w, q, v, z + 4 * w, f, zdot ? zdot + 4 * w : NULL,
                                          wheels ? &wheels[w] : NULL);
     /* rigid track: the rail DOF stay at zero; FE track: they carry the contact's force
      * alone, which model3d_fe.c passes to the FE rails */
