@@ -303,10 +303,15 @@ static int sample3d(double t, const double *y, void *user)
  * the Newton iteration fail every few steps (300 km/h, 0.3 s: 73 failures in 2,291
  * steps at half an element, 1 in 1,908 at a quarter; at CVODE's step counts alone, 226 in
  * 4,769 steps over 0.5 s): the Jacobian is refreshed every JAC_AGE_ELEMENTS elements of
- * travel (integrator.h's jac_max_age_s), its coupling taken half that ahead of each wheel
- * (model3d_fe_jac.h's lead_m), the middle of the stretch it serves: at 300 km/h over 1 s
- * 652 Jacobians and 10.6 s CPU, against 1,117 and 12.6 s refreshed every quarter element
- * at the wheel's place (every element with the lead: 13.4 s, more steps). */
+ * travel (integrator.h's jac_max_age_s), its coupling taken at each wheel's place. Under
+ * the first-order relative roll the coupling taken half that ahead of each wheel
+ * (model3d_fe_jac.h's lead_m, the middle of the stretch it serves) did better (at 300
+ * km/h over 1 s 652 Jacobians and 10.6 s CPU, against 1,117 and 12.6 s refreshed every
+ * quarter element at the wheel's place); under the exact roll it costs Jacobians: over
+ * 1 s at BDF order 2, 985 against 568 at the wheel's place, and over the 27 s run
+ * (solver-9's tolerances) 29,058 Jacobians, 13,629 Newton convergence failures and
+ * 172,245 steps against 23,652, 8,783 and 169,551 (max Q/P 0.4163 / 0.4155, Delta P /
+ * Pbar 0.4596 / 0.4596). */
 #define JAC_AGE_ELEMENTS 0.5
 #define RAIL_ATOL_FACTOR 10.0
 #define SPIN_ATOL_FACTOR 10.0
@@ -468,8 +473,7 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         if ((rc = model3d_fe_pattern(m, &col_ptr, &row_idx, &nnz)) < 0)
             goto done;
         model3d_fe_scales(m, k->atol, RAIL_ATOL_FACTOR, atol, typical);
-        double lead = m->speed_m_s > 0 ? 0.5 * JAC_AGE_ELEMENTS * m->fe.le_m : 0.0;
-        if ((rc = model3d_fe_jac_init(&r->jac, m, col_ptr, row_idx, nnz, typical, lead)) < 0)
+        if ((rc = model3d_fe_jac_init(&r->jac, m, col_ptr, row_idx, nnz, typical, 0.0)) < 0)
             goto done;
         /* dq/dt = v, vehicle and track: the linear systems reduced by these rows
          * (linsol_reduced.h; the held rail sections' rows are identity rows there) */

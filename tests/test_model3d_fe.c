@@ -312,9 +312,10 @@ static void test_tolerances(void)
 
 /* The same over 1 s, through the strong motion's first peaks (El Centro cut to 1 s and
  * scaled to 0.1 g; max Q/P at 0.65 s), where the rails' roll rates at ten times their
- * tolerance (model3d_fe_scales) and five Newton iterations a step cut the steps at BDF
- * order 2 from 8,583 to 6,221: max Q/P and Delta P / Pbar within 1 % of rtol 1e-7 / atol
- * 1e-9 (0.01 % and 0.08 % when measured). The
+ * tolerance (model3d_fe_scales), five Newton iterations a step and the Jacobian's
+ * coupling at the wheels' place (solver_3d.c) cut the steps at BDF order 2 from 8,583 to
+ * 5,949: max Q/P and Delta P / Pbar within 1 % of rtol 1e-7 / atol 1e-9 (0.00 % and
+ * 0.12 % when measured). The
  * 0.05 s value is printed, not asserted: its largest window there begins at 0.62 s or,
  * when a sample in it is lifted, at 0.60 s (0.147 or 0.128); the default and rtol 1e-8
  * / atol 1e-10 give 0.1474 / 0.1475, rtol 1e-7 / atol 1e-9 0.128. */
