@@ -144,14 +144,15 @@ paper3d: deps
 # frequencies over 0.3-3 Hz, both 2D parameter sets, the ladder up to a 25 mm lift, then
 # --refine of every crossing of Q/P 0.2, 0.8, dP/P 0.6 and lift 25 mm to 4 %) into
 # results/limitcurve/{limitcurve.csv,fig_limitcurve.svg,report.html}. Runs beyond the
-# model's range fail and leave their levels out (--keep-going); the target then fails.
+# model's range fail and leave their levels out (--keep-going); the target then fails. A job
+# held in the flange's root-to-flank passage (models/README.md, known limit) fails after 60 s.
 LIMITCURVE_LIMITS = --qp-limits 0.2,0.8 --unloading-limits 0.6 --lift-limits 25
 limitcurve: deps
 	$(MAKE) all
 	$(BUILD)/railquake plan jobs/limitcurve.campaign
-	$(BUILD)/railquake run limitcurve; status=$$?; \
+	$(BUILD)/railquake run limitcurve --timeout 60; status=$$?; \
 	$(BUILD)/railquake reduce limitcurve $(LIMITCURVE_LIMITS) --refine --refine-tol 4% \
-	  --refine-bases max_qp,max_unloading,max_lift_mm --keep-going && exit $$status
+	  --refine-bases max_qp,max_unloading,max_lift_mm --keep-going --timeout 60 && exit $$status
 
 # The limit curves of the 3D model at 0 and 300 km/h (jobs/limitcurve3d-0.campaign,
 # jobs/limitcurve3d-300.campaign: 8 frequencies over 0.3-3 Hz, crh-3d, State C) into
