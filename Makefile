@@ -133,12 +133,15 @@ table6: deps
 
 # The paper's 3D campaign on the design's grid (jobs/paper3d.campaign: six records x ten
 # PGA levels, A at 100-300 km/h, B at 100-400 km/h, C at rest, three seeds; 618 jobs) into
-# results/paper3d/. A job takes seconds to a minute of CPU; one held in the flange's
-# root-to-flank passage (models/README.md, known limit) fails after 15 min instead.
+# results/paper3d/. A job takes 2-30 s of CPU (median 5 s); one held in the flange's
+# root-to-flank passage (models/README.md, known limit: 240-470 s, its raw peaks not
+# reliable) fails after 5 min instead. The FE track's jobs take 100-320 s of CPU: with
+# solver.track = fe in the campaign, give PAPER3D_TIMEOUT=1200.
+PAPER3D_TIMEOUT = 300
 paper3d: deps
 	$(MAKE) all
 	$(BUILD)/railquake plan jobs/paper3d.campaign
-	$(BUILD)/railquake run paper3d --timeout 900; status=$$?; $(BUILD)/railquake reduce paper3d && exit $$status
+	$(BUILD)/railquake run paper3d --timeout $(PAPER3D_TIMEOUT); status=$$?; $(BUILD)/railquake reduce paper3d && exit $$status
 
 # Running-safety limit curves (jobs/limitcurve.campaign: the five-cycle sine at 15
 # frequencies over 0.3-3 Hz, both 2D parameter sets, the ladder up to a 25 mm lift, then
