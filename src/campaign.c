@@ -41,10 +41,14 @@ static int push_value(struct campaign_axis *a, const char *v, const char *file, 
 {
     if (a->count >= CAMPAIGN_MAX_JOBS)
         return error_input(file, line, "%s: more than %d values", a->key, CAMPAIGN_MAX_JOBS);
-    char **p = realloc(a->values, (a->count + 1) * sizeof *p);
-    if (!p)
-        return error_run("out of memory");
-    a->values = p;
+    if (a->count == a->alloc) {     /* doubling: a range of 10^6 values is linear */
+        size_t alloc = a->alloc ? 2 * a->alloc : 8;
+        char **p = realloc(a->values, alloc * sizeof *p);
+        if (!p)
+            return error_run("out of memory");
+        a->values = p;
+        a->alloc = alloc;
+    }
     a->values[a->count] = strdup(v);
     if (!a->values[a->count])
         return error_run("out of memory");
@@ -194,6 +198,7 @@ static int parse_axis(struct campaign *c, const char *key, const struct axis_spe
     char *list = strdup(e->value);
     int rc = a->key && list ? RQ_OK : error_run("out of memory");
     for (char *item = list, *next; rc == RQ_OK && item; item = next) {
+        size_t before = a->count;
         next = strchr(item, ',');
         if (next)
             *next++ = '\0';
@@ -208,6 +213,11 @@ static int parse_axis(struct campaign *c, const char *key, const struct axis_spe
             rc = text_item(a, sp, t, c->path, e->line);
         else
             rc = numeric_item(a, sp, t, c->path, e->line);
+        c->n_values += a->count - before;
+        if (rc == RQ_OK && c->n_values > CAMPAIGN_MAX_VALUES)
+            rc = error_input(c->path, e->line, "the campaign lists more than %d values in all "
+                             "(its grid would have more than %d jobs)", CAMPAIGN_MAX_VALUES,
+                             CAMPAIGN_MAX_JOBS);
     }
     free(list);
     return rc == RQ_OK ? check_duplicates(a, c->path, e->line) : rc;
@@ -366,6 +376,7 @@ static int expand_variations(struct campaign *c, const struct kvfile *kv)
         return error_input(c->path, c->vary.v[0].line, "vary.%s needs 'params' (the files "
                            "the variations derive from)", c->vary.v[0].name);
     rc = variation_expand(&c->vary, c->name, c->path, &a->values, &a->count);
+    a->alloc = a->count;    /* its array is the variations' own, exactly filled */
     return rc < 0 ? rc : check_grid(c, kv);
 }
 

@@ -40,12 +40,15 @@
 #include <stddef.h>
 
 #define CAMPAIGN_MAX_JOBS 1000000
+/* Values listed by all axes together: a grid of at most CAMPAIGN_MAX_JOBS jobs lists at
+ * most that many plus one per axis and block, so twice is never reached by a valid one. */
+#define CAMPAIGN_MAX_VALUES (2 * CAMPAIGN_MAX_JOBS)
 
 /* One axis of the grid: a job key and its values. */
 struct campaign_axis {
     char *key;          /* job key: record, pga_g, pga_gal, speed_kmh, state, seed, option */
     char **values;
-    size_t count;
+    size_t count, alloc;    /* alloc: the slots values has (grown by doubling) */
     long line;          /* where the campaign file gives it */
     char *state;        /* NULL: every state's; else the one state it is scoped to */
 };
@@ -64,6 +67,7 @@ struct campaign {
     char *duration_s;       /* NULL: the record's length */
     struct campaign_axis *axes;
     size_t n_axes;
+    size_t n_values;        /* all axes' values together, at most CAMPAIGN_MAX_VALUES */
     size_t n_jobs;          /* the product of the axis lengths, or the blocks' sum */
     struct campaign_block *blocks;  /* one per state; n_blocks 0: the product of axes */
     size_t n_blocks;

@@ -52,6 +52,10 @@ bad 3 "key 'records' given twice" "records = sine:5:2" "records = sine:5:1"
 bad 3 "has more than 1000000 values" "records = sine:5:2" "pga_gal = 0:0.000001:4"
 bad 4 "the grid has more than 1000000 jobs" "records = sine:5:2" "pga_g = 0:0.001:1" \
     "seeds = 1:1:1000"
+# three ranges of ~10^6 values: refused when the values in all pass 2 x 10^6 (each value
+# was a realloc of the whole list, so such a file held the parser for minutes)
+bad 4 "the campaign lists more than 2000000 values in all" "records = sine:5:2" \
+    "pga_gal = 0:0.001:999" "seeds = 1:1:999999" "speeds_kmh = 0:0.0005:499"
 bad 4 "speeds_kmh.A: State A is not in 'states'" "records = sine:5:2" "pga_g = 0.05" "speeds_kmh.A = 100"
 bad 5 "seeds.B: State B is not in 'states'" "records = sine:5:2" "pga_g = 0.05" "states = A, C" "seeds.B = 1"
 bad 5 "pga_gal.A: State A has this axis already" "records = sine:5:2" "pga_g = 0.05" "pga_g.A = 0.1" "pga_gal.A = 50"
