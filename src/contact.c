@@ -17,17 +17,22 @@
  *   worn tread   G = 3.86e-8 R^-0.115  m/N^{2/3}. */
 const char *const contact_tread_names[2] = {"coned", "worn"};
 const char *const contact_relative_roll_names[2] = {"first_order", "exact"};
+const char *const contact_valley_law_names[2] = {"gap", "overlap"};
 
 int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choice *override,
                          struct contact_pair_choice *out)
 {
-    int rc, tread, roll;
+    int rc, tread, roll, law;
     if ((rc = kvfile_get_overridable(kv, "wheel_profile", override->wheel, &out->wheel)) < 0 ||
         (rc = kvfile_get_overridable(kv, "rail_profile", override->rail, &out->rail)) < 0 ||
         (rc = kvfile_get_choice(kv, "tread", override->tread, contact_tread_names, 2, &tread)) < 0 ||
         (rc = kvfile_get_choice(kv, "relative_roll", override->relative_roll,
-                                contact_relative_roll_names, 2, &roll)) < 0)
+                                contact_relative_roll_names, 2, &roll)) < 0 ||
+        (rc = kvfile_get_choice(kv, "valley_law", override->valley_law, contact_valley_law_names, 2,
+                                &law)) < 0)
         return rc;
+    out->valley_law = contact_valley_law_names[law];
+    out->valley_law_kind = (enum contact_valley_law)law;
     out->tread = contact_tread_names[tread];
     out->relative_roll = contact_relative_roll_names[roll];
     out->tread_kind = (enum contact_tread)tread;

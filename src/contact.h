@@ -118,6 +118,34 @@ struct contact_node {
     double d2gap0_dds_ddphi;
 };
 
+/* The valley law (valley_law in a model's params file) of a lookup with gap profiles
+ * (contact_roll.h) where two valleys of the gap lie either side of a ridge:
+ *   gap      the main point is the smooth minimum of their vertical gaps, its angle
+ *            and cosine mixed with the same weights (contact_roll.c, choose), and the
+ *            second the farther valley, faded. Where the two valleys' angles differ
+ *            (the flange root and flank, 0.86 and 1.16 rad) and the wheel overlaps the
+ *            rail by (gap0 + dz) of hundreds of um, the term (gap0 + dz) grad C of
+ *            grad delta becomes hundreds of times the normal force over the
+ *            micrometres of the passage: MN of lateral force (models/README.md).
+ *   overlap  each valley keeps its own point; with the wheel's dz known
+ *            (contact_table_lookup_at) their penetrations delta_1, delta_2 give the main
+ *            point's as their smooth maximum and the second's as their smooth minimum
+ *            less the second's fade times their mean cosine (symmetric in the two, so
+ *            the passage is continuous), with the points' other fields mixed by the
+ *            smooth maximum's weights. The gradient of a smooth maximum is a convex
+ *            combination of the valleys' own: bounded, and still that of a potential.
+ * In valleys, for the overlap law, the two valleys' own points (v[0] the closer in gap)
+ * and the fade (m) added to the second's gap with its derivatives in (ds, dphi). */
+enum contact_valley_law { CONTACT_VALLEY_GAP, CONTACT_VALLEY_OVERLAP };
+struct contact_valleys {
+    int two;
+    struct contact_point v[2];
+    double fade_m, dfade_dds, dfade_ddphi;
+};
+/* Width (m of penetration) of the smooth maximum of the overlap law: at most a quarter
+ * of it above the deeper valley's penetration (chosen: 4 um, as CONTACT_MERGE_MAX_M). */
+#define CONTACT_OVERLAP_MERGE_M 4e-6
+
 struct contact_geometry {
     double gap0_m;         /* vertical gap at dz = 0 (min over s); < 0 means overlap */
     double angle_rad;      /* contact angle (see above) */
@@ -133,6 +161,7 @@ struct contact_geometry {
     struct contact_point flange; /* main or second, the steeper */
     struct contact_point second; /* second local minimum of the gap, or none */
     struct contact_node node_main, node_second;  /* table cells only */
+    struct contact_valleys valleys;  /* roll lookups under the overlap law only */
 };
 
 /* Track and wheelset geometry that places the wheel on the rail at ds = 0.
@@ -224,6 +253,11 @@ int contact_table_build_at(struct contact_table *t, const struct profile *wheel,
 #define CONTACT_CLAMPED_DPHI 2
 int contact_table_lookup(const struct contact_table *t, double ds_m, double dphi_rad,
                          struct contact_geometry *g);
+/* The lookup of a model, with the wheel's approach dz (contact_point_delta's gap_ref and
+ * dz): under the overlap valley law the two valleys' main and second points are chosen
+ * by their penetrations there (struct contact_valleys), else contact_table_lookup's. */
+int contact_table_lookup_at(const struct contact_table *t, double ds_m, double dphi_rad,
+                            double gap_ref_m, double dz_m, struct contact_geometry *g);
 /* Where the first order in dphi of a one-row table without gap profiles holds:
  * |dphi| <= CONTACT_FIRST_ORDER_MAX_RAD. On S1002 / 60E1 its closest gap is off the
  * exact geometry by up to 13 um at 1 mrad and 81 um at 3 mrad, both at the flange root
@@ -250,13 +284,19 @@ double contact_hertz_G(double wheel_radius_m, enum contact_tread tread);
 extern const char *const contact_relative_roll_names[2];
 /* The profile pair's keys: the profile files, Zhai's tread kind and how the relative
  * roll enters the geometry. */
+/* "gap", "overlap": the words of the 'valley_law' key (enum contact_valley_law, above);
+ * it applies where relative_roll = exact (the one-row table's first order has no
+ * valleys of its own). */
+extern const char *const contact_valley_law_names[2];
 struct contact_pair_choice {
     const char *wheel, *rail, *tread, *relative_roll;   /* words; NULL: the file's */
+    const char *valley_law;
     enum contact_tread tread_kind;                       /* out: the tread's kind */
     int exact_roll;                                      /* out: relative_roll = exact */
+    enum contact_valley_law valley_law_kind;             /* out */
 };
 /* The profile pair's keys of a model's params file (kv): wheel_profile, rail_profile,
- * tread and relative_roll, each overridden by a job's word in *override when not NULL;
+ * tread, relative_roll and valley_law, each overridden by a job's word in *override when not NULL;
  * errors name FILE:LINE. */
 struct kvfile;
 int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choice *override,

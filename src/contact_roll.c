@@ -128,6 +128,7 @@ int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
         free(r);
         return rc;
     }
+    r->valley_law = CONTACT_VALLEY_GAP;   /* the models set their params file's */
     t->roll = r;
     return RQ_OK;
 }
@@ -533,6 +534,7 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
     struct contact_point m, sec;
     struct stat_point p1 = {0}, p2 = {0}, ridge;
     size_t jr = 0;
+    g->valleys.two = 0;
     int found = exact_valleys(&a, &scan, &p1, &p2, &jr), two = 0;
     if (found) {
         double sl1[3], sl2[3];
@@ -547,6 +549,12 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
                 hi = c2;
                 choose(&lo, &hi, sl1, sl2, &ridge, flange_zone_rad, &m, &sec);
                 two = 1;
+                if (r->valley_law == CONTACT_VALLEY_OVERLAP) {
+                    g->valleys = (struct contact_valleys){
+                        .two = 1, .v = {lo, hi}, .fade_m = sec.gap0_m - hi.gap0_m,
+                        .dfade_dds = sec.dgap0_dds - hi.dgap0_dds,
+                        .dfade_ddphi = sec.dgap0_ddphi - hi.dgap0_ddphi};
+                }
             }
         }
     } else {
@@ -561,4 +569,76 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
     g->second = sec;
     contact_point_classify(&m, &sec, flange_zone_rad, &g->tread, &g->flange);
     return cds ? CONTACT_CLAMPED_DS : 0;
+}
+
+/* ---- the overlap valley law (contact.h) --------------------------------------------- */
+
+/* The smooth maximum max(a, b) + q^2 / (4 k), q = max(k - |a - b|, 0): C1, its gradient
+ * (1 - w) grad a + w grad b with *w the weight of b. */
+static double smooth_max(double a, double b, double k, double *w)
+{
+    double q = k - fabs(a - b);
+    if (!(q > 0)) {
+        *w = a >= b ? 0.0 : 1.0;
+        return fmax(a, b);
+    }
+    *w = a >= b ? q / (2 * k) : 1.0 - q / (2 * k);
+    return fmax(a, b) + q * q / (4 * k);
+}
+
+/* Point *out of the valleys' fields mixed with weight a on v[0], carrying penetration
+ * delta and its gradient dd in (ds, dz, dphi) so that contact_point_delta gives them
+ * back: its cosine is -dd[1] (the mixed cosine), its gap -delta / C, no C slope. */
+static void overlap_point(const struct contact_valleys *v, double a, double delta, const double dd[3],
+                          double gap_ref_m, double dz_m, struct contact_point *out)
+{
+    const struct contact_point *p0 = &v->v[0], *p1 = &v->v[1];
+    double b = 1.0 - a, c = -dd[1];
+#define RQ_MIX(fl) out->fl = a * p0->fl + b * p1->fl;
+    RQ_POINT_FIELDS(RQ_MIX)
+#undef RQ_MIX
+    out->cos_angle = c;
+    out->gap0_m = -delta / c + gap_ref_m - dz_m;
+    out->dgap0_dds = -dd[0] / c;
+    out->dgap0_ddphi = -dd[2] / c;
+    out->dcos_dds = out->dcos_ddphi = 0.0;
+}
+
+int contact_table_lookup_at(const struct contact_table *t, double ds_m, double dphi_rad,
+                            double gap_ref_m, double dz_m, struct contact_geometry *g)
+{
+    int rc = contact_table_lookup(t, ds_m, dphi_rad, g);
+    struct contact_valleys *v = &g->valleys;
+    if (!t->roll || t->roll->valley_law != CONTACT_VALLEY_OVERLAP)
+        return rc;
+    /* the normal along the rail's normal at each valley's point: no C slope */
+    struct contact_point *pts[] = {&g->tread, &g->flange, &g->second, &v->v[0], &v->v[1]};
+    for (size_t i = 0; i < sizeof pts / sizeof pts[0]; i++)
+        pts[i]->dcos_dds = pts[i]->dcos_ddphi = 0.0;
+    g->dcos_dds = g->dcos_ddphi = 0.0;
+    if (!v->two)
+        return rc;
+    double d[2], dd[2][3], gap, w;
+    for (int i = 0; i < 2; i++)
+        d[i] = contact_point_delta(&v->v[i], gap_ref_m, dz_m, &gap, dd[i]);
+    /* main: the smooth maximum; second: the smooth minimum d0 + d1 - S, less the fade
+     * times the mean cosine (f and cbar do not depend on dz) */
+    double S = smooth_max(d[0], d[1], CONTACT_OVERLAP_MERGE_M, &w);
+    double cb = 0.5 * (v->v[0].cos_angle + v->v[1].cos_angle), f = v->fade_m;
+    double dcb[2] = {0.5 * (v->v[0].dcos_dds + v->v[1].dcos_dds),
+                     0.5 * (v->v[0].dcos_ddphi + v->v[1].dcos_ddphi)};
+    double dm[3], dsec[3];
+    for (int k = 0; k < 3; k++) {
+        dm[k] = (1 - w) * dd[0][k] + w * dd[1][k];
+        dsec[k] = w * dd[0][k] + (1 - w) * dd[1][k];
+    }
+    dsec[0] -= v->dfade_dds * cb + f * dcb[0];
+    dsec[2] -= v->dfade_ddphi * cb + f * dcb[1];
+    struct contact_point m, sec;
+    overlap_point(v, 1 - w, S, dm, gap_ref_m, dz_m, &m);
+    overlap_point(v, w, d[0] + d[1] - S - f * cb, dsec, gap_ref_m, dz_m, &sec);
+    contact_point_set_main(g, &m);
+    g->second = sec;
+    contact_point_classify(&m, &sec, t->flange_zone_rad, &g->tread, &g->flange);
+    return rc;
 }

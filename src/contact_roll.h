@@ -82,6 +82,7 @@ struct contact_roll {
     struct contact_roll_block *block;    /* per ds cell, the bounds of its sample blocks */
     double offset_m, cant_rad, radius_m, ds_min_m, ds_step_m;
     int full_scan;             /* tests only: 1 evaluates every sample (no block skipped) */
+    enum contact_valley_law valley_law;   /* contact.h */
 };
 
 /* The wheel's lateral shift at ds node i: u = x_j - shift at its samples. */

@@ -148,6 +148,8 @@ int model2d_contact_init(struct model2d *m, const struct model2d_params *p, cons
         rc = contact_table_add_roll(&m->table, &m->wheel_profile, &m->rail_profile);
     if (rc < 0)
         return rc;
+    if (m->table.roll)
+        m->table.roll->valley_law = pair.valley_law_kind;
     /* tape circles at back-to-back / 2 + tape-to-back; rail origins 'offset' inward */
     m->contact_semi_spacing_m = 0.5 * p->back_to_back + p->tape_to_back;
     m->rail_semi_spacing_m = m->contact_semi_spacing_m - m->table.offset_m;
@@ -252,7 +254,7 @@ int model2d_contact_force(const struct model2d *m, int w, const struct model2d_p
     struct contact_geometry g;
     struct point_load pl[2];
     pair_kinematics(m, w, pose, &k);
-    int clamped = contact_table_lookup(&m->table, k.ds, k.dphi, &g);
+    int clamped = contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &g);
     double fs = 0, fz = 0, mr = 0, tw[2] = {0, 0}, min_gap = INFINITY;
     double nz[MODEL2D_ZONES] = {0, 0}, sz[MODEL2D_ZONES] = {0, 0}, az[MODEL2D_ZONES] = {0, 0};
     int np = 0, body_r = MODEL2D_RAIL_L + w;
@@ -365,7 +367,7 @@ void model2d_contact_events(const struct model2d *m, const struct model2d_pose *
         struct pair_kin k;
         struct contact_geometry geo;
         pair_kinematics(m, w, p, &k);
-        contact_table_lookup(&m->table, k.ds, k.dphi, &geo);
+        contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &geo);
         zone_deltas(m, &geo, k.dz, g + MODEL2D_ZONES * w);
     }
 }
@@ -378,7 +380,7 @@ double model2d_contact_energy(const struct model2d *m, const struct model2d_pose
         struct pair_kin k;
         struct contact_geometry g;
         pair_kinematics(m, w, p, &k);
-        contact_table_lookup(&m->table, k.ds, k.dphi, &g);
+        contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &g);
         e += wheel_energy(m, &g, k.dz, z + MODEL2D_ZONES * w);
     }
     return e;

@@ -243,6 +243,8 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
         rc = contact_table_add_roll(&m->table, &m->wheel_profile, &m->rail_profile);
     if (rc < 0)
         return rc;
+    if (m->table.roll)
+        m->table.roll->valley_law = pair.valley_law_kind;
     if ((rc = derailment_limit_init(&m->derail, &m->wheel_profile, &trk)) < 0)
         return rc;
     m->contact_semi_spacing_m = 0.5 * p->back_to_back + p->tape_to_back;

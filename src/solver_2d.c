@@ -12,6 +12,7 @@
  *   slab          bolted | mortar        tread   coned | worn
  *   wheel_profile cone | FILE            rail_profile FILE   (defaults: the params file)
  *   relative_roll first_order | exact    (contact.h; default: the params file)
+ *   valley_law    gap | overlap          (contact.h; default: the params file)
  *   friction      on | off               dampers on | off    (energy checks)
  *   bump_stop     rubber | steel | none  (default: the params file)
  *   tail_s        free vibration after the record (default 0)
@@ -281,6 +282,7 @@ static int read_keys(struct job *job, struct keys2d *k)
     if ((rc = kvfile_get_string(kv, "slab", &k->opt.slab, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "tread", &k->opt.pair.tread, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "relative_roll", &k->opt.pair.relative_roll, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "valley_law", &k->opt.pair.valley_law, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.pair.wheel, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "rail_profile", &k->opt.pair.rail, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "bump_stop", &k->opt.bump_stop, 0)) < 0 ||

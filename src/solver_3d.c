@@ -24,7 +24,7 @@
  *   history_dt_s         interval of the --history rows (default 5e-3 s)
  *   creep, dampers       on | off
  *   bump_stop            rubber | steel | none (default: the params file)
- *   wheel_profile, rail_profile, tread, relative_roll  as solver_2d.c
+ *   wheel_profile, rail_profile, tread, relative_roll, valley_law  as solver_2d.c
  *   events               on (default) | off: CVODE restarts at contact and stop events
  *   max_order            CVODE's BDF order limit 1 ... 5 (default 2, MAX_ORDER_DEFAULT)
  *   initial_lateral_m    initial lateral offset of every wheelset (stability checks)
@@ -352,6 +352,7 @@ static int read_keys(struct job *job, struct keys3d *k)
         (rc = kvfile_get_string(kv, "rail_profile", &k->opt.pair.rail, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "tread", &k->opt.pair.tread, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "relative_roll", &k->opt.pair.relative_roll, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "valley_law", &k->opt.pair.valley_law, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "bump_stop", &k->opt.bump_stop, 0)) < 0)
         return rc;
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))

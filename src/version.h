@@ -17,6 +17,7 @@
  * just before 7); 8: relative_roll = exact the default of every params file, and a run
  * under first_order stops once a wheel rolls beyond 1 mrad relative to its rail; 9: the
  * FE track at BDF order 2, five Newton iterations a step and the rails' roll rates at ten
- * times their tolerance; 10: the FE track's Jacobian coupling at the wheels' place */
-#define RQ_SOLVER_VERSION "solver-10"
+ * times their tolerance; 10: the FE track's Jacobian coupling at the wheels' place; 11:
+ * the valley_law key (contact.h), overlap on the 3D model (crh-3d.params) */
+#define RQ_SOLVER_VERSION "solver-11"
 #endif
