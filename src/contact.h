@@ -127,13 +127,17 @@ struct contact_node {
  *            rail by (gap0 + dz) of hundreds of um, the term (gap0 + dz) grad C of
  *            grad delta becomes hundreds of times the normal force over the
  *            micrometres of the passage: MN of lateral force (models/README.md).
- *   overlap  each valley keeps its own point; with the wheel's dz known
- *            (contact_table_lookup_at) their penetrations delta_1, delta_2 give the main
- *            point's as their smooth maximum and the second's as their smooth minimum
- *            less the second's fade times their mean cosine (symmetric in the two, so
- *            the passage is continuous), with the points' other fields mixed by the
- *            smooth maximum's weights. The gradient of a smooth maximum is a convex
- *            combination of the valleys' own: bounded, and still that of a potential.
+ *   overlap  with the wheel's dz known (contact_table_lookup_at), each valley's point
+ *            moves to the largest normal overlap n(x) = -(G(x) + dz) C(x) in its basin
+ *            (C the cosine of the rail's slope; the basin the samples where the wheel
+ *            overlaps the rail, up to the ridge between the valleys: contact_roll.c,
+ *            overlap_point_of), and its C slope is dropped: there the envelope theorem
+ *            makes -G_s C, -C, -G_p C the gradient of the penetration n (the rail's
+ *            normal where the wheel's slope meets the rail's, as at a small overlap;
+ *            tilted by their difference at a large one). The main point's penetration is the smooth maximum of the
+ *            two valleys', the second's their smooth minimum less its fade, the other
+ *            fields mixed by the smooth maximum's weights: symmetric in the two valleys,
+ *            continuous where they are born or exchange, and a potential's gradient.
  * In valleys, for the overlap law, the two valleys' own points (v[0] the closer in gap)
  * and the fade (m) added to the second's gap with its derivatives in (ds, dphi). */
 enum contact_valley_law { CONTACT_VALLEY_GAP, CONTACT_VALLEY_OVERLAP };

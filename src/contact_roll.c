@@ -464,6 +464,122 @@ static void deepest_near(const struct roll_at *a, struct stat_point *sp)
     }
 }
 
+/* The normal overlap n(x) = -(G(x) + dz) C(x) of the overlap law (contact.h), C the cosine
+ * of the rail's slope: its x slope and curvature at fraction t of cell k (0: the wheel is
+ * not over both samples). n is C1 within a cell; across a sample its slope may jump (the
+ * rail's cubic is C1, so its curvature is not continuous). */
+static int overlap_slopes(const struct roll_at *a, size_t k, double t, double dz, double *nx, double *nxx)
+{
+    const struct contact_roll *r = a->r;
+    struct exact_sample e0, e1;
+    if (k + 1 >= r->nx || !exact_at(a, k, 0, &e0) || !exact_at(a, k + 1, 0, &e1))
+        return 0;
+    double h = r->x[k + 1] - r->x[k], b[4], db[4], d2[4] = {12 * t - 6, 6 * t - 4, 6 - 12 * t, 6 * t - 2};
+    static const double d3[4] = {12, 6, -12, 6};
+    profile_hermite_basis(t, b, db);
+    const double *z = r->z_rail, *sl = r->slope_rail;
+#define RQ_G(w) (w[0] * e0.G + w[1] * h * e0.Gx + w[2] * e1.G + w[3] * h * e1.Gx)
+#define RQ_R(w) (w[0] * z[k] + w[1] * h * sl[k] + w[2] * z[k + 1] + w[3] * h * sl[k + 1])
+    double G = RQ_G(b), Gx = RQ_G(db) / h, Gxx = RQ_G(d2) / (h * h);
+    double s = RQ_R(db) / h, sx = RQ_R(d2) / (h * h), sxx = RQ_R(d3) / (h * h * h);
+#undef RQ_G
+#undef RQ_R
+    double q = 1 + s * s, C = 1 / sqrt(q), C3 = C / q, C5 = C3 / q;
+    double Cx = -s * sx * C3, Cxx = -(sx * sx + s * sxx) * C3 + 3 * s * s * sx * sx * C5;
+    *nx = -(Gx * C + (G + dz) * Cx);
+    *nxx = -(Gxx * C + 2 * Gx * Cx + (G + dz) * Cxx);
+    return 1;
+}
+
+/* Valley *sp moved to the maximum of n nearby by Newton's steps on the cells' cubics (at
+ * most OVERLAP_NEWTON): a stationary point, or a sample where n's slope turns from rising
+ * to falling (a kink: the point stays there). Either way the penetration's gradient is
+ * n's partial derivatives at the point (the envelope theorem): -G_s C, -C, -G_p C, the
+ * force along the rail's normal and exactly a potential's. */
+#define OVERLAP_NEWTON 12
+static void overlap_refine(const struct roll_at *a, double dz, struct stat_point *sp)
+{
+    const struct contact_roll *r = a->r;
+    if (!sp->interior || !isfinite(dz))
+        return;
+    size_t k = sp->j;
+    double t = sp->t, nx, nxx;
+    for (int it = 0; it < OVERLAP_NEWTON && overlap_slopes(a, k, t, dz, &nx, &nxx); it++) {
+        if (!(nxx < 0))
+            break;   /* no maximum of n here: the point stays */
+        double h = r->x[k + 1] - r->x[k], dx = -nx / nxx, tn = t + dx / h, nx2, nxx2;
+        if (tn < 0) {   /* on into the cell before, if n still rises there */
+            if (k > 0 && overlap_slopes(a, k - 1, 1.0, dz, &nx2, &nxx2) && nx2 < 0) {
+                k--;
+                t = 1.0;
+                continue;
+            }
+            t = 0.0;
+            break;
+        }
+        if (tn > 1) {
+            if (overlap_slopes(a, k + 1, 0.0, dz, &nx2, &nxx2) && nx2 > 0) {
+                k++;
+                t = 0.0;
+                continue;
+            }
+            t = 1.0;
+            break;
+        }
+        t = tn;
+        if (fabs(dx) < 1e-13)
+            break;
+    }
+    struct exact_sample e0, e1;
+    exact_at(a, k, 1, &e0);
+    exact_at(a, k + 1, 1, &e1);
+    double h = r->x[k + 1] - r->x[k];
+    cubic_at(&e0, &e1, h, t, sp);
+    sp->j = k;
+    sp->t = t;
+    sp->x = r->x[k] + t * h;
+    sp->interior = 1;
+}
+
+/* The sample of the largest normal overlap n_j = -(G_j + dz) C_j in the basin of the valley
+ * at sample j0: outward from j0 while the wheel overlaps the rail (G_j + dz < 0), never
+ * beyond samples lo and hi (the ridge to the other valley, or the ends). n's maximum
+ * over the basin is continuous where the valleys of G are born or die; theirs is not. */
+static size_t basin_best(const struct roll_at *a, size_t j0, size_t lo, size_t hi, double dz)
+{
+    const struct contact_roll *r = a->r;
+    size_t best = j0;
+    double nbest = -INFINITY;
+    for (int dir = -1; dir <= 1; dir += 2)
+        for (size_t j = j0;; j += (size_t)dir) {
+            struct exact_sample e;
+            if (!exact_at(a, j, 0, &e) || (j != j0 && !(e.G + dz < 0)))
+                break;
+            double n = -(e.G + dz) / sqrt(1 + r->slope_rail[j] * r->slope_rail[j]);
+            if (n > nbest) {
+                nbest = n;
+                best = j;
+            }
+            if ((dir < 0 && j <= lo) || (dir > 0 && j >= hi))
+                break;
+        }
+    return best;
+}
+
+/* Valley *sp moved to the maximum of n in its basin (basin_best, overlap_refine). */
+static void overlap_point_of(const struct roll_at *a, double dz, size_t lo, size_t hi, struct stat_point *sp)
+{
+    const struct contact_roll *r = a->r;
+    if (!sp->interior)
+        return;
+    size_t j0 = sp->t < 0.5 ? sp->j : sp->j + 1, best = basin_best(a, j0, lo, hi, dz);
+    if (best != j0) {
+        sp->j = best + 1 < r->nx ? best : best - 1;
+        sp->t = best + 1 < r->nx ? 0.0 : 1.0;
+    }
+    overlap_refine(a, dz, sp);
+}
+
 /* The main point: the lowest exact minimum of the valleys; the second: the lowest other
  * (more than two samples away), with the highest sample between them as the start of the
  * ridge's search (*jr). A sample's rank is not its valley's: the cubic between samples
@@ -522,8 +638,10 @@ static void roll_at_start(struct roll_at *a, const struct contact_roll *r, doubl
     a->memo = memo;
 }
 
-int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
-                        double dphi_rad, struct contact_geometry *g)
+/* The lookup; under the overlap law with dz finite (dz - gap_ref of contact_point_delta)
+ * the valleys moved to the maxima of the normal overlap (overlap_refine). */
+static int roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
+                       double dphi_rad, double dz, struct contact_geometry *g)
 {
     int cds = 0;
     struct contact_roll_scan scan;
@@ -534,8 +652,9 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
     struct contact_point m, sec;
     struct stat_point p1 = {0}, p2 = {0}, ridge;
     size_t jr = 0;
-    g->valleys.two = 0;
+    g->valleys = (struct contact_valleys){0};
     int found = exact_valleys(&a, &scan, &p1, &p2, &jr), two = 0;
+    int refine = r->valley_law == CONTACT_VALLEY_OVERLAP && isfinite(dz);
     if (found) {
         double sl1[3], sl2[3];
         point_of(&a, &p1, &m, sl1);
@@ -554,6 +673,14 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
                         .two = 1, .v = {lo, hi}, .fade_m = sec.gap0_m - hi.gap0_m,
                         .dfade_dds = sec.dgap0_dds - hi.dgap0_dds,
                         .dfade_ddphi = sec.dgap0_ddphi - hi.dgap0_ddphi};
+                    if (refine) {
+                        double sl[3];
+                        int left = p1.j < p2.j;
+                        overlap_point_of(&a, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1);
+                        overlap_point_of(&a, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2);
+                        point_of(&a, &p1, &g->valleys.v[0], sl);
+                        point_of(&a, &p2, &g->valleys.v[1], sl);
+                    }
                 }
             }
         }
@@ -562,6 +689,11 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
     }
     if (!two)
         contact_point_none(&sec);
+    if (found && !two && refine) {
+        double sl[3];
+        overlap_point_of(&a, dz, 0, r->nx - 1, &p1);
+        point_of(&a, &p1, &m, sl);
+    }
     /* every field of *g set (the nodes are the tables' only) */
     g->node_main = (struct contact_node){0};
     g->node_second = (struct contact_node){0};
@@ -569,6 +701,12 @@ int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, do
     g->second = sec;
     contact_point_classify(&m, &sec, flange_zone_rad, &g->tread, &g->flange);
     return cds ? CONTACT_CLAMPED_DS : 0;
+}
+
+int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
+                        double dphi_rad, struct contact_geometry *g)
+{
+    return roll_lookup(r, flange_zone_rad, ds_m, dphi_rad, NAN, g);
 }
 
 /* ---- the overlap valley law (contact.h) --------------------------------------------- */
@@ -607,10 +745,10 @@ static void overlap_point(const struct contact_valleys *v, double a, double delt
 int contact_table_lookup_at(const struct contact_table *t, double ds_m, double dphi_rad,
                             double gap_ref_m, double dz_m, struct contact_geometry *g)
 {
-    int rc = contact_table_lookup(t, ds_m, dphi_rad, g);
-    struct contact_valleys *v = &g->valleys;
     if (!t->roll || t->roll->valley_law != CONTACT_VALLEY_OVERLAP)
-        return rc;
+        return contact_table_lookup(t, ds_m, dphi_rad, g);
+    int rc = roll_lookup(t->roll, t->flange_zone_rad, ds_m, dphi_rad, dz_m - gap_ref_m, g);
+    struct contact_valleys *v = &g->valleys;
     /* the normal along the rail's normal at each valley's point: no C slope */
     struct contact_point *pts[] = {&g->tread, &g->flange, &g->second, &v->v[0], &v->v[1]};
     for (size_t i = 0; i < sizeof pts / sizeof pts[0]; i++)
@@ -623,20 +761,17 @@ int contact_table_lookup_at(const struct contact_table *t, double ds_m, double d
         d[i] = contact_point_delta(&v->v[i], gap_ref_m, dz_m, &gap, dd[i]);
     /* main: the smooth maximum; second: the smooth minimum d0 + d1 - S, less the fade
      * times the mean cosine (f and cbar do not depend on dz) */
-    double S = smooth_max(d[0], d[1], CONTACT_OVERLAP_MERGE_M, &w);
-    double cb = 0.5 * (v->v[0].cos_angle + v->v[1].cos_angle), f = v->fade_m;
-    double dcb[2] = {0.5 * (v->v[0].dcos_dds + v->v[1].dcos_dds),
-                     0.5 * (v->v[0].dcos_ddphi + v->v[1].dcos_ddphi)};
+    double S = smooth_max(d[0], d[1], CONTACT_OVERLAP_MERGE_M, &w), f = v->fade_m;
     double dm[3], dsec[3];
     for (int k = 0; k < 3; k++) {
         dm[k] = (1 - w) * dd[0][k] + w * dd[1][k];
         dsec[k] = w * dd[0][k] + (1 - w) * dd[1][k];
     }
-    dsec[0] -= v->dfade_dds * cb + f * dcb[0];
-    dsec[2] -= v->dfade_ddphi * cb + f * dcb[1];
+    dsec[0] -= v->dfade_dds;
+    dsec[2] -= v->dfade_ddphi;
     struct contact_point m, sec;
     overlap_point(v, 1 - w, S, dm, gap_ref_m, dz_m, &m);
-    overlap_point(v, w, d[0] + d[1] - S - f * cb, dsec, gap_ref_m, dz_m, &sec);
+    overlap_point(v, w, d[0] + d[1] - S - f, dsec, gap_ref_m, dz_m, &sec);
     contact_point_set_main(g, &m);
     g->second = sec;
     contact_point_classify(&m, &sec, t->flange_zone_rad, &g->tread, &g->flange);

@@ -18,6 +18,6 @@
  * under first_order stops once a wheel rolls beyond 1 mrad relative to its rail; 9: the
  * FE track at BDF order 2, five Newton iterations a step and the rails' roll rates at ten
  * times their tolerance; 10: the FE track's Jacobian coupling at the wheels' place; 11:
- * the valley_law key (contact.h), overlap on the 3D model (crh-3d.params) */
+ * valley_law = overlap in every params file (contact.h) */
 #define RQ_SOLVER_VERSION "solver-11"
 #endif

@@ -74,6 +74,24 @@ check "quasi-static, rigid track: dP/P $ur, under the exact roll $ue, both 0.123
     awk -v a="$ur" -v b="$ue" 'BEGIN { exit !(a > 0.1233 && a < 0.1245 && b > 0.1233 && b < 0.1245) }'
 check "quasi-static, lumped track: dP/P $ul, the 2D model's $u2 within 0.5 %" \
     awk -v a="$ul" -v b="$u2" 'BEGIN { d = a - b; exit !(b + 0 > 0.1 && d < 0.005 * b && -d < 0.005 * b) }'
+# The flange's root-to-flank passage (contact.h, valley_law): State B at 350 km/h for
+# 10 s meets it at 9.37 s. Under solver-10's gap law a sample there gave 510 kN and raw
+# Q/P 2.47 ("lifted", exit 0); under the overlap law, every params file's, max Q stays
+# near 32 kN and the run is converged at the default tolerances (max Q/P within 0.5 % of
+# rtol 1e-7 / atol 1e-9).
+pass="model=3d state=B speed_kmh=350 seed=1 duration_s=10"
+rq solve $pass >"$RQ_TMP/pass.csv" 2>"$RQ_TMP/err"
+rq solve $pass rtol=1e-7 atol=1e-9 >"$RQ_TMP/pass_t.csv" 2>>"$RQ_TMP/err"
+rq solve $pass valley_law=gap >"$RQ_TMP/pass_g.csv" 2>>"$RQ_TMP/err"
+qa=$(col max_qp "$RQ_TMP/pass.csv") qt=$(col max_qp "$RQ_TMP/pass_t.csv") fa=$(col max_q_kn "$RQ_TMP/pass.csv")
+fg=$(col max_q_kn "$RQ_TMP/pass_g.csv")
+check "State B 350 km/h through the passage: max Q $fa kN (< 100), max Q/P $qa within 0.5 % of $qt at 1e-7 / 1e-9" \
+    awk -v a="$qa" -v b="$qt" -v f="$fa" 'BEGIN { d = a - b; exit !(b + 0 > 0.2 && d < 0.005 * b && -d < 0.005 * b && f + 0 > 0 && f + 0 < 100) }'
+check "... where valley_law=gap gives $fg kN (> 300: the defect, models/README.md)" \
+    awk -v f="$fg" 'BEGIN { exit !(f + 0 > 300) }'
+rq solve model=3d state=B speed_kmh=350 duration_s=1 valley_law=vertical >/dev/null 2>"$RQ_TMP/err"
+check "valley_law=vertical is bad input (exit 2) naming the words there are" \
+    sh -c "[ $? -eq 2 ] && grep -q \"valley_law 'vertical': expected gap or overlap\" '$RQ_TMP/err'"
 rq solve model=3d state=C record=sine:1:1 pga_g=0.05 max_order=6 >/dev/null 2>"$RQ_TMP/err"
 check "max_order=6 is bad input (exit 2)" test $? -eq 2
 check "... and the message names the key" grep -q "max_order = 6" "$RQ_TMP/err"
