@@ -2,6 +2,7 @@
 #include "campaign.h"
 #include "error.h"
 #include "job.h"
+#include "strlist.h"
 #include "suggest.h"
 
 #include <ctype.h>
@@ -41,19 +42,8 @@ static int push_value(struct campaign_axis *a, const char *v, const char *file, 
 {
     if (a->count >= CAMPAIGN_MAX_JOBS)
         return error_input(file, line, "%s: more than %d values", a->key, CAMPAIGN_MAX_JOBS);
-    if (a->count == a->alloc) {     /* doubling: a range of 10^6 values is linear */
-        size_t alloc = a->alloc ? 2 * a->alloc : 8;
-        char **p = realloc(a->values, alloc * sizeof *p);
-        if (!p)
-            return error_run("out of memory");
-        a->values = p;
-        a->alloc = alloc;
-    }
-    a->values[a->count] = strdup(v);
-    if (!a->values[a->count])
-        return error_run("out of memory");
-    a->count++;
-    return RQ_OK;
+    /* doubling (strlist.h): a range of 10^6 values is linear */
+    return strlist_push(&a->values, &a->count, &a->alloc, v);
 }
 
 static int cmp_str(const void *a, const void *b)

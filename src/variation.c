@@ -3,6 +3,7 @@
 #include "csv.h"
 #include "error.h"
 #include "rng.h"
+#include "strlist.h"
 #include "textfile.h"
 
 #include <ctype.h>
@@ -294,16 +295,7 @@ struct expansion {
 
 static int push_params(struct expansion *x, const char *path)
 {
-    if (x->count == x->alloc) {
-        size_t n = x->alloc ? 2 * x->alloc : 16;
-        char **p = realloc(x->params, n * sizeof *p);
-        if (!p)
-            return error_run("out of memory");
-        x->params = p;
-        x->alloc = n;
-    }
-    x->params[x->count] = strdup(path);
-    return x->params[x->count++] ? RQ_OK : error_run("out of memory");
+    return strlist_push(&x->params, &x->count, &x->alloc, path);
 }
 
 /* One derived file of base b with k values; its rows in the table. */

@@ -20,15 +20,16 @@ struct scan {
 };
 
 /* The Hertz potential's shape sum delta^{5/2} over the loaded points at (ds, dphi, dz),
- * and its ds and dz slopes from the points' gradients (N ~ delta^{3/2}). */
+ * its ds and dz slopes from the points' gradients (N ~ delta^{3/2}), the largest |grad
+ * delta| and |d delta/d ds| of a loaded point and the sum of their penetrations. */
 static double potential(const struct contact_table *t, double gap_ref, double ds, double dphi, double dz,
-                        double *dv_ds, double *dv_dz, double *grad_max, double *slope)
+                        double *dv_ds, double *dv_dz, double *grad_max, double *slope, double *sum)
 {
     struct contact_geometry g;
     contact_table_lookup_at(t, ds, dphi, gap_ref, dz, &g);
     const struct contact_point *pts[2] = {&g.tread, &g.flange};
     double v = 0;
-    *dv_ds = *dv_dz = *grad_max = *slope = 0;
+    *dv_ds = *dv_dz = *grad_max = *slope = *sum = 0;
     for (int l = 0; l < 2; l++) {
         double gap, dd[3];
         if (!(pts[l]->gap0_m < 0.5 * CONTACT_NO_POINT_GAP_M))
@@ -37,6 +38,7 @@ static double potential(const struct contact_table *t, double gap_ref, double ds
         if (!(delta > 0))
             continue;
         v += pow(delta, 2.5);
+        *sum += delta;
         *dv_ds += 2.5 * pow(delta, 1.5) * dd[0];
         *dv_dz += 2.5 * pow(delta, 1.5) * dd[1];
         *grad_max = fmax(*grad_max, hypot(dd[0], dd[1]));
@@ -55,19 +57,8 @@ static void scan_passage(const struct contact_table *t, double gap_ref, double d
     contact_table_lookup_at(t, 6.5e-3, dphi, gap_ref, 0.0, &g);
     double dz = -(g.gap0_m - gap_ref) - 300e-6, prev = 0, prev_slope = 0;
     for (int k = 0; k <= 5000; k++) {
-        double ds = 6.4e-3 + 1e-7 * k, vs, vz, grad, slope;
-        contact_table_lookup_at(t, ds, dphi, gap_ref, dz, &g);
-        const struct contact_point *pts[2] = {&g.tread, &g.flange};
-        double sum = 0;
-        for (int l = 0; l < 2; l++) {
-            double gap, dd[3];
-            if (!(pts[l]->gap0_m < 0.5 * CONTACT_NO_POINT_GAP_M))
-                continue;
-            double delta = contact_point_delta(pts[l], gap_ref, dz, &gap, dd);
-            if (delta > 0)
-                sum += delta;
-        }
-        potential(t, gap_ref, ds, dphi, dz, &vs, &vz, &grad, &slope);
+        double ds = 6.4e-3 + 1e-7 * k, vs, vz, grad, slope, sum;
+        potential(t, gap_ref, ds, dphi, dz, &vs, &vz, &grad, &slope, &sum);
         s->loaded += grad > 0;
         if (grad > s->grad_max) {
             s->grad_max = grad;
@@ -81,11 +72,11 @@ static void scan_passage(const struct contact_table *t, double gap_ref, double d
         prev = sum;
         prev_slope = slope;
         if (k % 100 == 50 && grad > 0) {
-            double a, b, c, d, h = 1e-9;
-            double vp = potential(t, gap_ref, ds + h, dphi, dz, &a, &b, &c, &d);
-            double vm = potential(t, gap_ref, ds - h, dphi, dz, &a, &b, &c, &d);
-            double wp = potential(t, gap_ref, ds, dphi, dz + h, &a, &b, &c, &d);
-            double wm = potential(t, gap_ref, ds, dphi, dz - h, &a, &b, &c, &d);
+            double a, b, c, d, e2, h = 1e-9;
+            double vp = potential(t, gap_ref, ds + h, dphi, dz, &a, &b, &c, &d, &e2);
+            double vm = potential(t, gap_ref, ds - h, dphi, dz, &a, &b, &c, &d, &e2);
+            double wp = potential(t, gap_ref, ds, dphi, dz + h, &a, &b, &c, &d, &e2);
+            double wm = potential(t, gap_ref, ds, dphi, dz - h, &a, &b, &c, &d, &e2);
             double scale = hypot(vs, vz);
             double e = hypot((vp - vm) / (2 * h) - vs, (wp - wm) / (2 * h) - vz) / scale;
             if (e > s->pot_err) {

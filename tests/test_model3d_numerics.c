@@ -31,23 +31,21 @@ static void test_against_2d(void)
             }
             struct peaks p3, p2;
             /* the 1 Hz sine at 0.3 g climbs the flange to 13.4 mm, across the root-to-flank
-             * passage that the exact search crosses within ~10 um (models/README.md): there
-             * the raw max Q/P, one sample of the passage, is not converged in either model
-             * (2D 1.091 / 1.071 at atol 5e-9 / 1e-9 m) and the 3D run at its default atol
-             * took over 14 min of CPU (19 s at 1e-9); this case runs at atol 1e-9 and
-             * compares the 0.05 s value, which agrees within 0.1 % */
-            int climb = i == 1 && j == 2;
-            int rc = solve_pair(recs[i], durs[i], pga[j], climb ? "atol=1e-9" : NULL, &p3, &p2);
-            double q3 = climb ? p3.max_qp_005 : p3.max_qp, q2 = climb ? p2.max_qp_005 : p2.max_qp;
+             * passage (models/README.md): under solver-10's gap law its raw max Q/P, one
+             * sample of the passage, was converged in neither model and the 3D run at its
+             * default atol took over 14 min of CPU; under the overlap law (solver-11) the
+             * raw peaks agree within 0.01 % at the default tolerances (1.0433 / 1.0435) */
+            int rc = solve_pair(recs[i], durs[i], pga[j], NULL, &p3, &p2);
+            double q3 = p3.max_qp, q2 = p2.max_qp;
             double d[4] = {solve_rel_diff(q3, q2, 0),
                            solve_rel_diff(p3.max_unloading, p2.max_unloading, 0),
                            solve_rel_diff(p3.max_lift_mm, p2.max_lift_mm, 0.01),
                            solve_rel_diff(p3.max_rel_lat_mm, p2.max_rel_lat_mm, 0.01)};
             double worst = fmax(fmax(d[0], d[1]), fmax(d[2], d[3]));
             const char *name = i == 0 ? "El Centro" : "1 Hz sine";
-            ok(rc == 0 && worst < 0.03, "%s at %g g at rest, 3D / 2D: max Q/P%s %.4f / %.4f, dP/P %.4f / %.4f, "
+            ok(rc == 0 && worst < 0.03, "%s at %g g at rest, 3D / 2D: max Q/P %.4f / %.4f, dP/P %.4f / %.4f, "
                "lift %.3f / %.3f mm, rel. lateral %.3f / %.3f mm (%.1f %% at most)", name, pga[j],
-               climb ? " (0.05 s)" : "", q3, q2, p3.max_unloading, p2.max_unloading, p3.max_lift_mm, p2.max_lift_mm,
+               q3, q2, p3.max_unloading, p2.max_unloading, p3.max_lift_mm, p2.max_lift_mm,
                p3.max_rel_lat_mm, p2.max_rel_lat_mm, 100 * worst);
         }
 }
