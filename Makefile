@@ -133,11 +133,10 @@ table6: deps
 
 # The paper's 3D campaign on the design's grid (jobs/paper3d.campaign: six records x ten
 # PGA levels, A at 100-300 km/h, B at 100-400 km/h, C at rest, three seeds; 618 jobs) into
-# results/paper3d/. A job takes 2-30 s of CPU (median 5 s); one held in the flange's
-# root-to-flank passage (models/README.md, known limit: 240-470 s, its raw peaks not
-# reliable) fails after 5 min instead. The FE track's jobs take 100-320 s of CPU: with
-# solver.track = fe in the campaign, give PAPER3D_TIMEOUT=1200.
-PAPER3D_TIMEOUT = 300
+# results/paper3d/, on the FE track: a job takes 6-135 s of CPU (solver-11), the grid an
+# estimated 8.2 h on two cores (3 x 186 A and B jobs x 105 s + 60 C jobs x 6 s); a job held longer than PAPER3D_TIMEOUT fails instead of
+# holding the campaign.
+PAPER3D_TIMEOUT = 1200
 paper3d: deps
 	$(MAKE) all
 	$(BUILD)/railquake plan jobs/paper3d.campaign
