@@ -668,19 +668,17 @@ static int roll_lookup(const struct contact_roll *r, double flange_zone_rad, dou
                 hi = c2;
                 choose(&lo, &hi, sl1, sl2, &ridge, flange_zone_rad, &m, &sec);
                 two = 1;
-                if (r->valley_law == CONTACT_VALLEY_OVERLAP) {
+                if (refine) {   /* the valleys for contact_table_lookup_at */
+                    double sl[3];
+                    int left = p1.j < p2.j;
                     g->valleys = (struct contact_valleys){
-                        .two = 1, .v = {lo, hi}, .fade_m = sec.gap0_m - hi.gap0_m,
+                        .two = 1, .fade_m = sec.gap0_m - hi.gap0_m,
                         .dfade_dds = sec.dgap0_dds - hi.dgap0_dds,
                         .dfade_ddphi = sec.dgap0_ddphi - hi.dgap0_ddphi};
-                    if (refine) {
-                        double sl[3];
-                        int left = p1.j < p2.j;
-                        overlap_point_of(&a, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1);
-                        overlap_point_of(&a, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2);
-                        point_of(&a, &p1, &g->valleys.v[0], sl);
-                        point_of(&a, &p2, &g->valleys.v[1], sl);
-                    }
+                    overlap_point_of(&a, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1);
+                    overlap_point_of(&a, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2);
+                    point_of(&a, &p1, &g->valleys.v[0], sl);
+                    point_of(&a, &p2, &g->valleys.v[1], sl);
                 }
             }
         }
@@ -759,8 +757,8 @@ int contact_table_lookup_at(const struct contact_table *t, double ds_m, double d
     double d[2], dd[2][3], gap, w;
     for (int i = 0; i < 2; i++)
         d[i] = contact_point_delta(&v->v[i], gap_ref_m, dz_m, &gap, dd[i]);
-    /* main: the smooth maximum; second: the smooth minimum d0 + d1 - S, less the fade
-     * times the mean cosine (f and cbar do not depend on dz) */
+    /* main: the smooth maximum; second: the smooth minimum d0 + d1 - S less the fade f
+     * (a gap in (ds, dphi) alone, so the gradient stays exact) */
     double S = smooth_max(d[0], d[1], CONTACT_OVERLAP_MERGE_M, &w), f = v->fade_m;
     double dm[3], dsec[3];
     for (int k = 0; k < 3; k++) {
