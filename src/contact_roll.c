@@ -18,6 +18,7 @@ void contact_roll_release(struct contact_roll *r)
     free(r->z_rail);
     free(r->node);
     free(r->block);
+    free(r->sec_block);
     memset(r, 0, sizeof *r);
 }
 
@@ -66,7 +67,7 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
     if (nx < 3)
         return error_run("contact gap profile: the rail window %.1f-%.1f mm needs 3 to %d samples",
                          x_lo_m * 1e3, x_hi_m * 1e3, CONTACT_ROLL_MAX_SAMPLES);
-    r->z_rail = malloc(3 * nx * sizeof *r->z_rail);
+    r->z_rail = malloc(4 * nx * sizeof *r->z_rail);
     r->node = malloc(nx * t->n_ds * sizeof *r->node);
     if (!r->z_rail || !r->node) {
         contact_roll_release(r);
@@ -74,6 +75,7 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
     }
     r->slope_rail = r->z_rail + nx;
     r->x = r->z_rail + 2 * nx;
+    r->sec_rail = r->z_rail + 3 * nx;
     rail_grid(rail_canted, x_lo_m, x_hi_m, r->x, nx);
     r->nx = nx;
     r->n_ds = t->n_ds;
@@ -82,8 +84,10 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
     r->radius_m = t->nominal_radius_m;
     r->ds_min_m = t->ds_min_m;
     r->ds_step_m = t->ds_step_m;
-    for (size_t j = 0; j < nx; j++)
+    for (size_t j = 0; j < nx; j++) {
         r->z_rail[j] = profile_height(rail_canted, r->x[j], &r->slope_rail[j]);
+        r->sec_rail[j] = sqrt(1 + r->slope_rail[j] * r->slope_rail[j]);
+    }
     double u_lo = wheel->s_m[0], u_hi = wheel->s_m[wheel->n - 1];
     struct profile_walk walk;
     int rc = profile_walk_start(&walk, wheel);
@@ -224,6 +228,28 @@ static inline int exact_at(const struct roll_at *a, size_t j, int full, struct e
     }
     *e = m->e[k];
     return m->over[k];
+}
+
+/* G at sample j alone, the same bits as exact_at's (read from the memo where it holds j);
+ * returns 0 where the wheel is not over x_j at either node. */
+static int exact_gap(const struct roll_at *a, size_t j, double *G)
+{
+    const struct roll_memo *m = a->memo;
+    size_t k = j % ROLL_MEMO;
+    if (m->j[k] == j) {
+        *G = m->e[k].G;
+        return m->over[k];
+    }
+    if (isnan(a->n0[j].w) || isnan(a->n1[j].w))
+        return 0;
+    const struct contact_roll *r = a->r;
+    struct contact_roll_fields n0, n1;
+    double x = r->x[j], zr = r->z_rail[j];
+    contact_roll_gap_arm(&a->n0[j], x - a->shift0, zr, &n0);
+    contact_roll_gap_arm(&a->n1[j], x - a->shift1, zr, &n1);
+    double g = along_ds(a->bh, n0.g, n0.gs, n1.g, n1.gs), A = along_ds(a->bh, n0.a, n0.as, n1.a, n1.as);
+    *G = g + a->dphi * A;
+    return 1;
 }
 
 /* A stationary point of the cubic in x on [x_j, x_j+1] from its end samples e0, e1: a
@@ -544,35 +570,52 @@ static void overlap_refine(const struct roll_at *a, double dz, struct stat_point
 /* The sample of the largest normal overlap n_j = -(G_j + dz) C_j in the basin of the valley
  * at sample j0: outward from j0 while the wheel overlaps the rail (G_j + dz < 0), never
  * beyond samples lo and hi (the ridge to the other valley, or the ends). n's maximum
- * over the basin is continuous where the valleys of G are born or die; theirs is not. */
-static size_t basin_best(const struct roll_at *a, size_t j0, size_t lo, size_t hi, double dz)
+ * over the basin is continuous where the valleys of G are born or die; theirs is not.
+ * A block of the scan over which G rises strictly the way the walk goes
+ * (contact_roll_scan_rises) is passed over to its far end when even its largest cosine
+ * times the overlap at its near end, j's, is below the best: none of its samples can be
+ * better, and if the overlap ends inside, it has ended at the far end too (the bound
+ * holds for the computed values: the scan's trend keeps G's rise beyond its rounding,
+ * and rounding is monotone). So the sample found is the full walk's bit for bit
+ * (test_contact_roll.c compares the lookups with the full scan's). */
+static size_t basin_best(const struct roll_at *a, const struct contact_roll_scan *scan, size_t j0, size_t lo,
+                         size_t hi, double dz)
 {
     const struct contact_roll *r = a->r;
     size_t best = j0;
     double nbest = -INFINITY;
     for (int dir = -1; dir <= 1; dir += 2)
-        for (size_t j = j0;; j += (size_t)dir) {
-            struct exact_sample e;
-            if (!exact_at(a, j, 0, &e) || (j != j0 && !(e.G + dz < 0)))
+        for (size_t j = j0;;) {
+            double G, sec_min;
+            if (!exact_gap(a, j, &G) || (j != j0 && !(G + dz < 0)))
                 break;
-            double n = -(e.G + dz) / sqrt(1 + r->slope_rail[j] * r->slope_rail[j]);
+            double n = -(G + dz) / r->sec_rail[j];
             if (n > nbest) {
                 nbest = n;
                 best = j;
             }
             if ((dir < 0 && j <= lo) || (dir > 0 && j >= hi))
                 break;
+            size_t to = contact_roll_scan_rises(scan, j, dir, &sec_min);
+            if (to != j && nbest > 0 && -(G + dz) / sec_min < nbest * (1 - 1e-12)) {
+                if ((dir < 0 && to < lo) || (dir > 0 && to > hi))
+                    break;   /* the walk would have ended inside, at lo or hi */
+                j = to;
+                continue;
+            }
+            j += (size_t)dir;
         }
     return best;
 }
 
 /* Valley *sp moved to the maximum of n in its basin (basin_best, overlap_refine). */
-static void overlap_point_of(const struct roll_at *a, double dz, size_t lo, size_t hi, struct stat_point *sp)
+static void overlap_point_of(const struct roll_at *a, const struct contact_roll_scan *scan, double dz, size_t lo,
+                             size_t hi, struct stat_point *sp)
 {
     const struct contact_roll *r = a->r;
     if (!sp->interior)
         return;
-    size_t j0 = sp->t < 0.5 ? sp->j : sp->j + 1, best = basin_best(a, j0, lo, hi, dz);
+    size_t j0 = sp->t < 0.5 ? sp->j : sp->j + 1, best = basin_best(a, scan, j0, lo, hi, dz);
     if (best != j0) {
         sp->j = best + 1 < r->nx ? best : best - 1;
         sp->t = best + 1 < r->nx ? 0.0 : 1.0;
@@ -675,8 +718,8 @@ static int roll_lookup(const struct contact_roll *r, double flange_zone_rad, dou
                         .two = 1, .fade_m = sec.gap0_m - hi.gap0_m,
                         .dfade_dds = sec.dgap0_dds - hi.dgap0_dds,
                         .dfade_ddphi = sec.dgap0_ddphi - hi.dgap0_ddphi};
-                    overlap_point_of(&a, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1);
-                    overlap_point_of(&a, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2);
+                    overlap_point_of(&a, &scan, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1);
+                    overlap_point_of(&a, &scan, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2);
                     point_of(&a, &p1, &g->valleys.v[0], sl);
                     point_of(&a, &p2, &g->valleys.v[1], sl);
                 }
@@ -689,7 +732,7 @@ static int roll_lookup(const struct contact_roll *r, double flange_zone_rad, dou
         contact_point_none(&sec);
     if (found && !two && refine) {
         double sl[3];
-        overlap_point_of(&a, dz, 0, r->nx - 1, &p1);
+        overlap_point_of(&a, &scan, dz, 0, r->nx - 1, &p1);
         point_of(&a, &p1, &m, sl);
     }
     /* every field of *g set (the nodes are the tables' only) */

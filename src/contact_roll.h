@@ -78,8 +78,10 @@ struct contact_roll {
     double *x;                 /* rail abscissae x_j (pair frame), nx of them */
     size_t nx, n_ds;
     double *z_rail, *slope_rail;         /* per sample */
+    double *sec_rail;                    /* per sample: sqrt(1 + slope_rail^2), 1 / the rail's cosine */
     struct contact_roll_sample *node;    /* [i * nx + j]; w = NAN: no wheel over x_j */
     struct contact_roll_block *block;    /* per ds cell, the bounds of its sample blocks */
+    double *sec_block;         /* per sample block: the least sec_rail of its samples */
     double offset_m, cant_rad, radius_m, ds_min_m, ds_step_m;
     int full_scan;             /* tests only: 1 evaluates every sample (no block skipped) */
     enum contact_valley_law valley_law;   /* contact.h */

@@ -119,8 +119,15 @@ int contact_roll_scan_build(struct contact_roll *r)
     size_t nx = r->nx, nb = blocks_of(nx), n_cells = r->n_ds - 1;
     struct block_range node[2][CONTACT_ROLL_MAX_BLOCKS];   /* of nodes c and c + 1 */
     r->block = malloc(n_cells * nb * sizeof *r->block);
-    if (!r->block)
+    r->sec_block = malloc(nb * sizeof *r->sec_block);
+    if (!r->block || !r->sec_block)
         return error_run("out of memory for the contact gap profiles' blocks (%zu x %zu)", n_cells, nb);
+    for (size_t b = 0; b < nb; b++) {
+        size_t k0 = b * CONTACT_ROLL_BLOCK, k1 = k0 + CONTACT_ROLL_BLOCK < nx - 1 ? k0 + CONTACT_ROLL_BLOCK : nx - 1;
+        r->sec_block[b] = r->sec_rail[k0];
+        for (size_t k = k0 + 1; k <= k1; k++)
+            r->sec_block[b] = min_of(r->sec_block[b], r->sec_rail[k]);
+    }
     for (size_t i = 0; i < r->n_ds; i++)
         for (size_t b = 0; b < nb; b++) {
             size_t k0 = b * CONTACT_ROLL_BLOCK, k1 = k0 + CONTACT_ROLL_BLOCK;
@@ -305,4 +312,18 @@ size_t contact_roll_scan_ridge(const struct contact_roll_scan *s, size_t lo, siz
         }
     }
     return jr;
+}
+
+size_t contact_roll_scan_rises(const struct contact_roll_scan *s, size_t j, int dir, double *sec_min)
+{
+    size_t nx = s->r->nx, b;
+    if (j % CONTACT_ROLL_BLOCK != 0 || (dir < 0 && j == 0))
+        return j;
+    b = dir > 0 ? j / CONTACT_ROLL_BLOCK : j / CONTACT_ROLL_BLOCK - 1;
+    if (b >= s->nb || s->trend[b] != dir)
+        return j;
+    *sec_min = s->r->sec_block[b];
+    if (dir < 0)
+        return j - CONTACT_ROLL_BLOCK;
+    return j + CONTACT_ROLL_BLOCK < nx - 1 ? j + CONTACT_ROLL_BLOCK : nx - 1;
 }

@@ -69,4 +69,10 @@ size_t contact_roll_scan_valleys(const struct contact_roll_scan *s, size_t *j);
 /* The first highest sample strictly between lo and hi (over the wheel), or nx if none. */
 size_t contact_roll_scan_ridge(const struct contact_roll_scan *s, size_t lo, size_t hi);
 
+/* The basin's walk (contact_roll.c, basin_best) at sample j going dir (+1 up, -1 down):
+ * if j begins a block, going that way, over which the computed G rises strictly at every
+ * pair, the block's far end (its other end sample), with the least sec_rail of the
+ * block's samples in *sec_min; else j. */
+size_t contact_roll_scan_rises(const struct contact_roll_scan *s, size_t j, int dir, double *sec_min);
+
 #endif

@@ -63,7 +63,7 @@ static size_t brute_ridge(const double *G, size_t nx, size_t lo, size_t hi)
 }
 
 struct tally {
-    long points, scans_wrong, ridges, ridges_wrong, lookups_wrong, open_cells;
+    long points, scans_wrong, ridges, ridges_wrong, lookups_wrong, open_cells, overlaps, overlaps_wrong;
     double evaluated, samples;
 };
 
@@ -110,6 +110,22 @@ static void compare_at(struct contact_table *t, double ds, double dphi, struct t
     r->full_scan = 0;
     if (memcmp(&fast, &full, sizeof fast) != 0)
         y->lookups_wrong++;
+    /* the overlap law's basins (contact_roll.c, basin_best) at 20 um and 0.3 mm of
+     * overlap, where the wheel is over the rail */
+    if (!(fast.gap0_m < 0.01))
+        return;
+    r->valley_law = CONTACT_VALLEY_OVERLAP;
+    for (int k = 0; k < 2; k++) {
+        double dz = -fast.gap0_m - (k ? 3e-4 : 2e-5);
+        contact_table_lookup_at(t, ds, dphi, 0.0, dz, &fast);
+        r->full_scan = 1;
+        contact_table_lookup_at(t, ds, dphi, 0.0, dz, &full);
+        r->full_scan = 0;
+        y->overlaps++;
+        if (memcmp(&fast, &full, sizeof fast) != 0)
+            y->overlaps_wrong++;
+    }
+    r->valley_law = CONTACT_VALLEY_GAP;
 }
 
 static long count_open_cells(const struct contact_roll *r)
@@ -192,6 +208,9 @@ static void test_pair(const char *name, const struct profile *wheel, const struc
        "%ld differ)", name, y.ridges, y.ridges_wrong);
     ok(y.lookups_wrong == 0, "%s: the lookups are those evaluating every sample, byte for byte "
        "(%ld differ)", name, y.lookups_wrong);
+    ok(y.overlaps_wrong == 0 && y.overlaps > y.points, "%s: so are the overlap law's, its basins' walks "
+       "passing over the blocks where G rises (%ld lookups at 20 um and 0.3 mm of overlap, %ld differ)",
+       name, y.overlaps, y.overlaps_wrong);
     ok(y.evaluated < 0.25 * y.samples, "%s: the bounds leave %.1f %% of the samples unevaluated "
        "(%zu a cell; nodes with samples off the wheel: %ld)", name, 100 * (1 - y.evaluated / y.samples),
        t.roll->nx, y.open_cells);
