@@ -136,6 +136,10 @@ static void build_vehicle(struct model2d *m, const struct model2d_params *p)
     m->stop_c_ns_per_m = m->dampers ? p->stop_c_v : 0.0;
 }
 
+const char *const model2d_slab_names[2] = {"bolted", "mortar"};   /* enum model2d_slab */
+/* the word names the stop's material (its numbers are the file's); none: no stop */
+const char *const model2d_stop_names[3] = {"rubber", "steel", "none"};
+
 int model2d_init(struct model2d *m, const struct kvfile *kv, const struct model2d_options *opt)
 {
     struct model2d_params p;
@@ -144,15 +148,12 @@ int model2d_init(struct model2d *m, const struct kvfile *kv, const struct model2
     memset(m, 0, sizeof *m);
     if ((rc = model2d_params_read(kv, &p)) < 0)
         return rc;
-    static const char *const slab_names[] = {"bolted", "mortar"}; /* enum model2d_slab */
     int slab;
-    if ((rc = kvfile_get_choice(kv, "slab", opt ? opt->slab : NULL, slab_names, 2, &slab)) < 0)
+    if ((rc = kvfile_get_choice(kv, "slab", opt ? opt->slab : NULL, model2d_slab_names, 2, &slab)) < 0)
         return rc;
     m->slab = (enum model2d_slab)slab;
-    /* the word names the stop's material (its numbers are the file's); none: no stop */
-    static const char *const stop_names[] = {"rubber", "steel", "none"};
     int stop;
-    if ((rc = kvfile_get_choice(kv, "bump_stop", opt ? opt->bump_stop : NULL, stop_names, 3,
+    if ((rc = kvfile_get_choice(kv, "bump_stop", opt ? opt->bump_stop : NULL, model2d_stop_names, 3,
                                 &stop)) < 0)
         return rc;
     m->stop_present = stop != 2;

@@ -65,6 +65,10 @@ struct model2d_pose {
 };
 
 /* Choices a job may override; NULL / -1 keep the params file's value. */
+/* The words of model2d_options' slab and bump_stop, in the order of their enums. */
+extern const char *const model2d_slab_names[2];
+extern const char *const model2d_stop_names[3];
+
 struct model2d_options {
     const char *slab;           /* "bolted" | "mortar" */
     /* wheel_profile ("cone" or a profile file), rail_profile (a profile file), tread

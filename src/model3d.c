@@ -273,6 +273,10 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
     return RQ_OK;
 }
 
+const char *const model3d_track_names[3] = {"rigid", "lumped", "fe"};
+/* the word names the stop's material (its numbers are the file's); none: no stop */
+const char *const model3d_stop_names[3] = {"rubber", "steel", "none"};
+
 int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3d_options *opt)
 {
     struct params p;
@@ -284,16 +288,13 @@ int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3
     kvfile_get_string(kv, "name", &name, 0);
     m->dampers = opt && opt->dampers == 0 ? 0 : 1;
     m->creep = opt && opt->creep == 0 ? 0 : 1;
-    static const char *const track_names[] = {"rigid", "lumped", "fe"};
     static const enum model3d_track tracks[] = {MODEL3D_TRACK_RIGID, MODEL3D_TRACK_LUMPED, MODEL3D_TRACK_FE};
     int track;
-    if ((rc = kvfile_get_choice(kv, "track", opt ? opt->track : NULL, track_names, 3, &track)) < 0)
+    if ((rc = kvfile_get_choice(kv, "track", opt ? opt->track : NULL, model3d_track_names, 3, &track)) < 0)
         return rc;
     m->track = tracks[track];
-    /* the word names the stop's material (its numbers are the file's); none: no stop */
-    static const char *const stop_names[] = {"rubber", "steel", "none"};
     int stop;
-    if ((rc = kvfile_get_choice(kv, "bump_stop", opt ? opt->bump_stop : NULL, stop_names, 3, &stop)) < 0)
+    if ((rc = kvfile_get_choice(kv, "bump_stop", opt ? opt->bump_stop : NULL, model3d_stop_names, 3, &stop)) < 0)
         return rc;
     m->stop_present = stop != 2;
     build_vehicle(m, &p);

@@ -126,6 +126,10 @@ enum { MODEL3D_Y, MODEL3D_Z, MODEL3D_ROLL, MODEL3D_PITCH, MODEL3D_YAW, MODEL3D_D
 
 enum model3d_track { MODEL3D_TRACK_RIGID, MODEL3D_TRACK_LUMPED, MODEL3D_TRACK_FE };
 
+/* The words of model3d_options' track (rigid, lumped, fe) and bump_stop. */
+extern const char *const model3d_track_names[3];
+extern const char *const model3d_stop_names[3];
+
 struct model3d_options {
     const char *track;                                  /* NULL: the params file's */
     struct contact_pair_choice pair;  /* profile pair, tread, relative_roll (contact.h) */

@@ -19,6 +19,15 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out);
  * scaled to pga_g, its PGA and intensity measures into out. */
 int solver_keys_switch(struct kvfile *kv, const char *key, int *out);
 int solver_keys_positive(struct kvfile *kv, const char *key, double *out);
+/* A word of a closed set names[n] (a choice of the params file the job overrides):
+ * *out left as it is when the key is absent, else one of names, else an input error at
+ * the key's line (the job file's, the campaign's at plan, or the command line). */
+int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *names, int n, const char **out);
+/* The job's choices of the wheel-rail pair (contact.h's contact_pair_choice): the
+ * profiles' file names, and tread, relative_roll and valley_law checked as
+ * solver_keys_choice. */
+struct contact_pair_choice;
+int solver_keys_pair(struct kvfile *kv, struct contact_pair_choice *pair);
 /* The optional max_order key (CVODE's BDF order limit): 1 ... 5, else bad input naming
  * FILE:LINE; *out is left as it is when the key is absent. */
 int solver_keys_max_order(struct kvfile *kv, long *out);

@@ -279,13 +279,9 @@ static int read_keys(struct job *job, struct keys2d *k)
         return error_input(kv->path, kvfile_find(kv, "tail_s")->line, "tail_s must be >= 0");
     if ((rc = solver_keys_max_order(kv, &k->max_order)) < 0)
         return rc;
-    if ((rc = kvfile_get_string(kv, "slab", &k->opt.slab, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "tread", &k->opt.pair.tread, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "relative_roll", &k->opt.pair.relative_roll, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "valley_law", &k->opt.pair.valley_law, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.pair.wheel, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "rail_profile", &k->opt.pair.rail, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "bump_stop", &k->opt.bump_stop, 0)) < 0 ||
+    if ((rc = solver_keys_choice(kv, "slab", model2d_slab_names, 2, &k->opt.slab)) < 0 ||
+        (rc = solver_keys_pair(kv, &k->opt.pair)) < 0 ||
+        (rc = solver_keys_choice(kv, "bump_stop", model2d_stop_names, 3, &k->opt.bump_stop)) < 0 ||
         (rc = solver_keys_switch(kv, "friction", &k->opt.friction)) < 0 ||
         (rc = solver_keys_switch(kv, "dampers", &k->opt.dampers)) < 0)
         return rc;

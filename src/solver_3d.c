@@ -347,13 +347,9 @@ static int read_keys(struct job *job, struct keys3d *k)
         k->params = job->params;
     if ((rc = kvfile_get_string(kv, "integrator", &k->integrator, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "irregularity_params", &k->irr_params, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "track", &k->opt.track, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "wheel_profile", &k->opt.pair.wheel, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "rail_profile", &k->opt.pair.rail, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "tread", &k->opt.pair.tread, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "relative_roll", &k->opt.pair.relative_roll, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "valley_law", &k->opt.pair.valley_law, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "bump_stop", &k->opt.bump_stop, 0)) < 0)
+        (rc = solver_keys_choice(kv, "track", model3d_track_names, 3, &k->opt.track)) < 0 ||
+        (rc = solver_keys_pair(kv, &k->opt.pair)) < 0 ||
+        (rc = solver_keys_choice(kv, "bump_stop", model3d_stop_names, 3, &k->opt.bump_stop)) < 0)
         return rc;
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))
         return error_input(kv->path, kvfile_find(kv, "integrator")->line,

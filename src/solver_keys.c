@@ -1,5 +1,6 @@
 /* solver_keys.c — what every model's solver does alike with a job: typed optional keys
  * and the ground motion (record, scaled to pga_g, with its intensity measures). */
+#include "contact.h"
 #include "error.h"
 #include "intensity.h"
 #include "solver.h"
@@ -42,6 +43,30 @@ int solver_keys_positive(struct kvfile *kv, const char *key, double *out)
         return rc;
     if (rc == 0 && !(*out > 0))
         return error_input(kv->path, kvfile_find(kv, key)->line, "%s = %g must be > 0", key, *out);
+    return RQ_OK;
+}
+
+int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *names, int n, const char **out)
+{
+    int index;
+    if (!kvfile_find(kv, key))
+        return RQ_OK;
+    int rc = kvfile_get_choice(kv, key, NULL, names, n, &index);
+    if (rc < 0)
+        return rc;
+    *out = names[index];
+    return RQ_OK;
+}
+
+int solver_keys_pair(struct kvfile *kv, struct contact_pair_choice *pair)
+{
+    int rc;
+    if ((rc = kvfile_get_string(kv, "wheel_profile", &pair->wheel, 0)) < 0 ||
+        (rc = kvfile_get_string(kv, "rail_profile", &pair->rail, 0)) < 0 ||
+        (rc = solver_keys_choice(kv, "tread", contact_tread_names, 2, &pair->tread)) < 0 ||
+        (rc = solver_keys_choice(kv, "relative_roll", contact_relative_roll_names, 2, &pair->relative_roll)) < 0 ||
+        (rc = solver_keys_choice(kv, "valley_law", contact_valley_law_names, 2, &pair->valley_law)) < 0)
+        return rc;
     return RQ_OK;
 }
 

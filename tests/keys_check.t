@@ -42,6 +42,27 @@ check "a 2D campaign with solver.rtoll fails plan at its line" grep -q "^jobs/ty
 printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.integrator = cvode, zhia\n' >jobs/typo3.campaign
 rq plan jobs/typo3.campaign >o 2>e
 check "a bad value of a solver key fails plan at its line" grep -q "^jobs/typo3.campaign:4: .*zhia" e
+# a word of a closed set (the params file's choice overridden) is checked at plan too
+printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.valley_law = vertical\n' >jobs/law.campaign
+rq plan jobs/law.campaign >o 2>e
+check "a 2D campaign with solver.valley_law = vertical fails plan at its line (exit 2)" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^jobs/law.campaign:4: .*valley_law 'vertical': expected gap or overlap\" e"
+check "... and queues nothing" [ ! -e jobs/law ]
+for kv in "slab = concrete:slab" "bump_stop = wood:bump_stop" "relative_roll = second:relative_roll" \
+          "tread = new:tread"; do
+    printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.%s\n' "${kv%%:*}" >jobs/word.campaign
+    rq plan jobs/word.campaign >o 2>e
+    check "2D: solver.${kv%%:*} fails plan at its line" \
+        sh -c "[ $? -eq 2 ] && grep -q \"^jobs/word.campaign:4: .*${kv##*:} '\" e"
+done
+printf 'model = 3d\nstates = C\nrecords = sine:5:2\npga_g = 0.01\nsolver.track = flexible\n' >jobs/track.campaign
+rq plan jobs/track.campaign >o 2>e
+check "3D: solver.track = flexible fails plan at its line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^jobs/track.campaign:5: .*track 'flexible': expected rigid, lumped or fe\" e"
+printf 'model = 2d\nrecord = sine:5:2\npga_g = 0.01\nvalley_law = Overlap\n' >law.job
+rq solve law.job >o 2>e
+check "solve of a job file with valley_law = Overlap: exit 2 naming the job file's line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^law.job:4: .*valley_law 'Overlap'\" e"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
