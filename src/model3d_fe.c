@@ -329,9 +329,14 @@ done:
 }
 
 /* The vehicle's scales (model3d_scales); the track: rail_factor times atol on the
- * displacements and slopes (atol / 1 m: a slope's Hermite weight is up to 4 Le / 27 =
- * 0.05 m, but a tenfold looser slope put a spurious 0.72 for 0.55 into max Q/P, State A
- * at 300 km/h, 1 s), atol / 0.1 m on the rails' roll (their head lever) and
+ * displacements, and on the slopes that times 27 / (4 Le) (Le the element length): a
+ * slope reaches the rail's height under a wheel through its Hermite weight, at most
+ * 4 Le / 27 (0.046 m), so the slope's tolerance moves that height by the displacement's
+ * tolerance. (The slopes had atol / 1 m before solver-12: under solver-10's gap law a
+ * tenfold looser slope put a spurious 0.72 for 0.55 into max Q/P, State A at 300 km/h,
+ * 1 s; under the overlap law that 1 s run gives max Q/P 0.27539 against 0.27540 at
+ * atol / 1 m and 0.27538 at rtol 1e-7, atol 1e-9, Delta P / Pbar 0.2692 / 0.2699 /
+ * 0.2699, in 3,702 steps against 5,441), atol / 0.1 m on the rails' roll (their head lever) and
  * rail_factor atol / 2.5 m on the slabs' rotations (their width); velocities 1000 times
  * (model3d_scales' rate) but the roll's, ROLL_RATE_FACTOR times that. The roll takes no
  * rail_factor: the wheel sees the rails' roll through linear torsion elements, whose rate
@@ -361,7 +366,10 @@ void model3d_fe_scales(const struct model3d *m, double atol, double rail_factor,
     for (int i = 0; i < n; i++) {
         double a = rail_factor * atol, rate = 1000.0;
         if (i < t->n_rail_dof) {
-            if (i % TRACK_FE_NODE_DOF == TRACK_FE_PHI) {
+            int kind = i % TRACK_FE_NODE_DOF;
+            if (kind == TRACK_FE_VX || kind == TRACK_FE_WX)
+                a *= 27.0 / (4.0 * t->le_m);
+            if (kind == TRACK_FE_PHI) {
                 a = atol / 0.1;
                 rate *= ROLL_RATE_FACTOR;
             }

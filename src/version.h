@@ -18,6 +18,8 @@
  * under first_order stops once a wheel rolls beyond 1 mrad relative to its rail; 9: the
  * FE track at BDF order 2, five Newton iterations a step and the rails' roll rates at ten
  * times their tolerance; 10: the FE track's Jacobian coupling at the wheels' place; 11:
- * valley_law = overlap in every params file (contact.h) */
-#define RQ_SOLVER_VERSION "solver-11"
+ * valley_law = overlap in every params file (contact.h); 12: the FE track's rail slopes at
+ * 27 / (4 Le) times the displacements' tolerance (model3d_fe.c; the 2D model and the
+ * rigid and lumped tracks give solver-11's numbers bit for bit) */
+#define RQ_SOLVER_VERSION "solver-12"
 #endif
