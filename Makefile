@@ -134,8 +134,8 @@ table6: deps
 # The paper's 3D campaign on the design's grid (jobs/paper3d.campaign: six records x ten
 # PGA levels, A at 100-300 km/h, B at 100-400 km/h, C at rest, three seeds; 618 jobs) into
 # results/paper3d/, on the FE track: a job takes 6-135 s of CPU (solver-11), the grid an
-# estimated 6.7 h on two cores under solver-12 (3 x 186 A and B jobs x 86 s + 60 C jobs x
-# 6 s); a job held longer than PAPER3D_TIMEOUT fails instead of
+# estimated 4.3 h on two idle cores under solver-12 (3 x 186 A and B jobs x 55 s + 60 C
+# jobs x 4 s; 6.7 h when loaded); a job held longer than PAPER3D_TIMEOUT fails instead of
 # holding the campaign.
 PAPER3D_TIMEOUT = 1200
 paper3d: deps
