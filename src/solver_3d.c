@@ -24,7 +24,9 @@
  *   history_dt_s         interval of the --history rows (default 5e-3 s)
  *   creep, dampers       on | off
  *   bump_stop            rubber | steel | none (default: the params file)
- *   wheel_profile, rail_profile, tread, relative_roll, valley_law  as solver_2d.c
+ *   wheel_profile, rail_profile, tread, relative_roll, valley_law  as solver_2d.c, but
+ *                        wheel_profile a profile file only (the cone-and-flange wheel's
+ *                        cone_* keys are the 2D params files')
  *   events               on (default) | off: CVODE restarts at contact and stop events
  *   max_order            CVODE's BDF order limit 1 ... 5 (default 2, MAX_ORDER_DEFAULT)
  *   initial_lateral_m    initial lateral offset of every wheelset (stability checks)
@@ -351,6 +353,10 @@ static int read_keys(struct job *job, struct keys3d *k)
         (rc = solver_keys_pair(kv, &k->opt.pair)) < 0 ||
         (rc = solver_keys_choice(kv, "bump_stop", model3d_stop_names, 3, &k->opt.bump_stop)) < 0)
         return rc;
+    if (k->opt.pair.wheel && !strcmp(k->opt.pair.wheel, "cone"))
+        return error_input(kv->path, kvfile_find(kv, "wheel_profile")->line,
+                           "wheel_profile = cone: the cone-and-flange wheel is the 2D model's (its "
+                           "cone_* keys are in the 2D params files); model 3d takes a profile file");
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))
         return error_input(kv->path, kvfile_find(kv, "integrator")->line,
                            "integrator '%s': expected cvode or zhai", k->integrator);

@@ -63,6 +63,10 @@ printf 'model = 2d\nrecord = sine:5:2\npga_g = 0.01\nvalley_law = Overlap\n' >la
 rq solve law.job >o 2>e
 check "solve of a job file with valley_law = Overlap: exit 2 naming the job file's line" \
     sh -c "[ $? -eq 2 ] && grep -q \"^law.job:4: .*valley_law 'Overlap'\" e"
+printf 'model = 3d\nstates = C\nrecords = sine:5:2\npga_g = 0.01\nsolver.wheel_profile = cone\n' >jobs/cone.campaign
+rq plan jobs/cone.campaign >o 2>e
+check "3D: solver.wheel_profile = cone (the 2D model's wheel) fails plan at its line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^jobs/cone.campaign:5: .*wheel_profile = cone: .*model 3d takes a profile file\" e"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
