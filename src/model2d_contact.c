@@ -15,24 +15,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* A relative profile path is tried as given (the project root), then beside the
  * params file's directory (models/../). */
-static int load_profile(struct profile *p, const char *path, const char *params_path)
-{
-    if (path[0] == '/' || access(path, R_OK) == 0)
-        return profile_load(p, path);
-    char alt[1024];
-    const char *slash = strrchr(params_path, '/');
-    int dir_len = slash ? (int)(slash - params_path) : 0;
-    snprintf(alt, sizeof alt, "%.*s%s../%s", dir_len, params_path, slash ? "/" : "", path);
-    if (access(alt, R_OK) == 0)
-        return profile_load(p, alt);
-    return profile_load(p, path);
-}
-
-
 /* Relative position of wheel w over its rail, in the pair frame of contact.h carried
  * by the rail (s toward the field side: +y on the left, -y on the right; z up; both
  * turned by the rail's roll phi_r). With D = P_w - P_r the tape-circle point of the
@@ -109,6 +94,7 @@ static int load_profiles(struct model2d *m, const struct model2d_params *p, cons
     if (rc < 0)
         return rc;
     const char *wheel = pair->wheel, *rail = pair->rail;
+    char buf[1024];
     if (!strcmp(wheel, "cone")) {
         struct cone_flange cf = {
             .tread_slope_inv = p->cone_inv,
@@ -119,11 +105,11 @@ static int load_profiles(struct model2d *m, const struct model2d_params *p, cons
         };
         rc = profile_cone_flange(&m->wheel_profile, &cf);
     } else {
-        rc = load_profile(&m->wheel_profile, wheel, kv->path);
+        rc = profile_load(&m->wheel_profile, profile_path(wheel, kv->path, buf, sizeof buf));
     }
     if (rc < 0)
         return rc;
-    return load_profile(&m->rail_profile, rail, kv->path);
+    return profile_load(&m->rail_profile, profile_path(rail, kv->path, buf, sizeof buf));
 }
 
 int model2d_contact_init(struct model2d *m, const struct model2d_params *p, const struct kvfile *kv,

@@ -229,8 +229,9 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
     int rc = contact_profile_keys(kv, &ask, &pair);
     if (rc < 0)
         return rc;
-    if ((rc = profile_load(&m->wheel_profile, pair.wheel)) < 0 ||
-        (rc = profile_load(&m->rail_profile, pair.rail)) < 0)
+    char buf[1024];
+    if ((rc = profile_load(&m->wheel_profile, profile_path(pair.wheel, kv->path, buf, sizeof buf))) < 0 ||
+        (rc = profile_load(&m->rail_profile, profile_path(pair.rail, kv->path, buf, sizeof buf))) < 0)
         return rc;
     struct contact_track trk = {
         .gauge_m = p->gauge, .gauge_depth_m = p->gauge_depth, .back_to_back_m = p->back_to_back,

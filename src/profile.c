@@ -23,8 +23,10 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define PROFILE_MAX_POINTS 100000
 
@@ -83,6 +85,18 @@ static int is_simpack(const char *path)
 {
     size_t n = strlen(path);
     return n > 4 && (!strcmp(path + n - 4, ".prw") || !strcmp(path + n - 4, ".prr"));
+}
+
+const char *profile_path(const char *path, const char *params_path, char *buf, size_t size)
+{
+    if (path[0] == '/' || access(path, R_OK) == 0)
+        return path;
+    const char *slash = params_path ? strrchr(params_path, '/') : NULL;
+    int dir_len = slash ? (int)(slash - params_path) : 0;
+    int n = snprintf(buf, size, "%.*s%s../%s", dir_len, params_path ? params_path : "", slash ? "/" : "", path);
+    if (n > 0 && (size_t)n < size && access(buf, R_OK) == 0)
+        return buf;
+    return datadir_find(path, buf, size);
 }
 
 int profile_load(struct profile *p, const char *path)

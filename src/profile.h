@@ -34,6 +34,11 @@ struct cone_flange {
 /* Reads a profile file: SIMPACK tables (.prw wheel, .prr rail; profile_simpack.c)
  * by their extension, the .prof format of profile.c otherwise. */
 int profile_load(struct profile *p, const char *path);
+/* The file a profile key of params file params_path names (into buf when it is built):
+ * path itself when absolute or readable from here, else path from the params file's
+ * folder's parent when readable there, else the program's data file (datadir.h), which
+ * may not exist. */
+const char *profile_path(const char *path, const char *params_path, char *buf, size_t size);
 /* A SIMPACK .prw / .prr table, its own options applied, in the frame above. */
 int profile_simpack_load(struct profile *p, const char *path);
 /* dst = src rotated counter-clockwise by angle about its origin (s toward z); it must

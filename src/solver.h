@@ -24,10 +24,11 @@ int solver_keys_positive(struct kvfile *kv, const char *key, double *out);
  * the key's line (the job file's, the campaign's at plan, or the command line). */
 int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *names, int n, const char **out);
 /* The job's choices of the wheel-rail pair (contact.h's contact_pair_choice): the
- * profiles' file names, and tread, relative_roll and valley_law checked as
- * solver_keys_choice. */
+ * profiles' files (cone, or a file found as the model of params file params_path will
+ * look for it: profile.h's profile_path), and tread, relative_roll and valley_law
+ * checked as solver_keys_choice. */
 struct contact_pair_choice;
-int solver_keys_pair(struct kvfile *kv, struct contact_pair_choice *pair);
+int solver_keys_pair(struct kvfile *kv, const char *params_path, struct contact_pair_choice *pair);
 /* The optional max_order key (CVODE's BDF order limit): 1 ... 5, else bad input naming
  * FILE:LINE; *out is left as it is when the key is absent. */
 int solver_keys_max_order(struct kvfile *kv, long *out);

@@ -256,8 +256,15 @@ struct keys2d {
     struct model2d_options opt;
 };
 
+/* The job's params file, or the default crh-2d's from anywhere. */
+static const char *params_path(const struct job *job, char *buf, size_t size)
+{
+    return job->params ? job->params : datadir_find("models/crh-2d.params", buf, size);
+}
+
 static int read_keys(struct job *job, struct keys2d *k)
 {
+    char params[4200];
     struct kvfile *kv = &job->keys;
     int rc;
     *k = (struct keys2d){.integrator = "cvode", .rtol = 1e-6, .atol = ATOL_DEFAULT_M, .dt_s = 1e-5,
@@ -280,7 +287,7 @@ static int read_keys(struct job *job, struct keys2d *k)
     if ((rc = solver_keys_max_order(kv, &k->max_order)) < 0)
         return rc;
     if ((rc = solver_keys_choice(kv, "slab", model2d_slab_names, 2, &k->opt.slab)) < 0 ||
-        (rc = solver_keys_pair(kv, &k->opt.pair)) < 0 ||
+        (rc = solver_keys_pair(kv, params_path(job, params, sizeof params), &k->opt.pair)) < 0 ||
         (rc = solver_keys_choice(kv, "bump_stop", model2d_stop_names, 3, &k->opt.bump_stop)) < 0 ||
         (rc = solver_keys_switch(kv, "friction", &k->opt.friction)) < 0 ||
         (rc = solver_keys_switch(kv, "dampers", &k->opt.dampers)) < 0)
@@ -339,9 +346,7 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
     if ((rc = read_keys(job, &k)) < 0)
         goto done;
     char beside[4200];
-    if ((rc = kvfile_read(&params, job->params ? job->params
-                                               : datadir_find("models/crh-2d.params", beside,
-                                                              sizeof beside))) < 0)
+    if ((rc = kvfile_read(&params, params_path(job, beside, sizeof beside))) < 0)
         goto done;
     if ((rc = model2d_init(&r.model, &params, &k.opt)) < 0)
         goto done;

@@ -350,7 +350,7 @@ static int read_keys(struct job *job, struct keys3d *k)
     if ((rc = kvfile_get_string(kv, "integrator", &k->integrator, 0)) < 0 ||
         (rc = kvfile_get_string(kv, "irregularity_params", &k->irr_params, 0)) < 0 ||
         (rc = solver_keys_choice(kv, "track", model3d_track_names, 3, &k->opt.track)) < 0 ||
-        (rc = solver_keys_pair(kv, &k->opt.pair)) < 0 ||
+        (rc = solver_keys_pair(kv, k->params, &k->opt.pair)) < 0 ||
         (rc = solver_keys_choice(kv, "bump_stop", model3d_stop_names, 3, &k->opt.bump_stop)) < 0)
         return rc;
     if (k->opt.pair.wheel && !strcmp(k->opt.pair.wheel, "cone"))

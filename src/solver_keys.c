@@ -3,11 +3,13 @@
 #include "contact.h"
 #include "error.h"
 #include "intensity.h"
+#include "profile.h"
 #include "solver.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 int solver_keys_switch(struct kvfile *kv, const char *key, int *out)
 {
@@ -58,11 +60,24 @@ int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *na
     return RQ_OK;
 }
 
-int solver_keys_pair(struct kvfile *kv, struct contact_pair_choice *pair)
+/* A profile file the job names, findable as the model will look for it (profile_path). */
+static int profile_key(struct kvfile *kv, const char *key, const char *params_path, const char **out)
+{
+    int rc = kvfile_get_string(kv, key, out, 0);
+    if (rc != 0 || !strcmp(*out, "cone"))
+        return rc < 0 ? rc : RQ_OK;
+    char buf[1024];
+    if (access(profile_path(*out, params_path, buf, sizeof buf), R_OK) != 0)
+        return error_input(kv->path, kvfile_find(kv, key)->line, "%s '%s': no such profile file (looked "
+                           "for from here, beside %s and among the program's data)", key, *out, params_path);
+    return RQ_OK;
+}
+
+int solver_keys_pair(struct kvfile *kv, const char *params_path, struct contact_pair_choice *pair)
 {
     int rc;
-    if ((rc = kvfile_get_string(kv, "wheel_profile", &pair->wheel, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "rail_profile", &pair->rail, 0)) < 0 ||
+    if ((rc = profile_key(kv, "wheel_profile", params_path, &pair->wheel)) < 0 ||
+        (rc = profile_key(kv, "rail_profile", params_path, &pair->rail)) < 0 ||
         (rc = solver_keys_choice(kv, "tread", contact_tread_names, 2, &pair->tread)) < 0 ||
         (rc = solver_keys_choice(kv, "relative_roll", contact_relative_roll_names, 2, &pair->relative_roll)) < 0 ||
         (rc = solver_keys_choice(kv, "valley_law", contact_valley_law_names, 2, &pair->valley_law)) < 0)

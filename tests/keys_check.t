@@ -67,6 +67,13 @@ printf 'model = 3d\nstates = C\nrecords = sine:5:2\npga_g = 0.01\nsolver.wheel_p
 rq plan jobs/cone.campaign >o 2>e
 check "3D: solver.wheel_profile = cone (the 2D model's wheel) fails plan at its line" \
     sh -c "[ $? -eq 2 ] && grep -q \"^jobs/cone.campaign:5: .*wheel_profile = cone: .*model 3d takes a profile file\" e"
+printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.wheel_profile = models/profiles/s1003.prof\n' >jobs/prof.campaign
+rq plan jobs/prof.campaign >o 2>e
+check "2D: a profile file that is nowhere fails plan at its line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^jobs/prof.campaign:4: .*wheel_profile 'models/profiles/s1003.prof': no such profile file\" e"
+printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.wheel_profile = models/profiles/s1002.prof, cone\n' >jobs/prof2.campaign
+rq plan jobs/prof2.campaign >o 2>e
+check "... and the program's own profile (from another folder) and the cone plan (2 jobs)" [ "$(qn prof2 pending)" -eq 2 ]
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
