@@ -130,8 +130,11 @@ int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
                            const struct profile *rail);
 void contact_roll_release(struct contact_roll *r);
 /* The geometry at (ds, dphi) in the fields of contact.h (main, second, tread, flange),
- * derivatives included; returns CONTACT_CLAMPED_DS when ds lies outside the nodes. */
+ * derivatives included; returns CONTACT_CLAMPED_DS when ds lies outside the nodes. Under
+ * the overlap law with dz_m finite (the wheel's dz less gap_ref, contact_point_delta) it
+ * also fills g->valleys, each moved to its basin's largest normal overlap (which
+ * contact_overlap.c mixes); NAN: the plain lookup. */
 int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
-                        double dphi_rad, struct contact_geometry *g);
+                        double dphi_rad, double dz_m, struct contact_geometry *g);
 
 #endif

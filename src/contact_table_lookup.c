@@ -229,7 +229,7 @@ int contact_table_lookup(const struct contact_table *t, double ds_m, double dphi
                          struct contact_geometry *g)
 {
     if (t->roll)
-        return contact_roll_lookup(t->roll, t->flange_zone_rad, ds_m, dphi_rad, g);
+        return contact_roll_lookup(t->roll, t->flange_zone_rad, ds_m, dphi_rad, NAN, g);
     int cds = 0, cdp = 0;
     double fu, fv = 0.0;
     size_t i = contact_cell_of(ds_m, t->ds_min_m, t->ds_step_m, t->n_ds, &fu, &cds), j = 0, dj = 0;
