@@ -19,6 +19,7 @@
 #include "ladder.h"
 #include "queue.h"
 #include "solver.h"
+#include "strlist.h"
 #include "textfile.h"
 
 #include <dirent.h>
@@ -49,19 +50,65 @@ struct plan {
     size_t n_new, n_queued, n_done, n_revived;
     struct ladder_plan ladder;
     size_t n_ladder_new;
+    char **models;              /* model_signature of the models checked (check_model) */
+    size_t n_models, models_alloc;
     char stage[QUEUE_PATH_MAX]; /* jobs/NAME/plan.tmp.XXXXXX: the new job files, until all are written */
     int have_stage;
 };
 
+/* The keys of a grid point that leave its model as it is: the grid's axes but the state
+ * (in 3D States A and B read the irregularity spectrum) and the params file. */
+static const char *const run_only_keys[] = {"record", "pga_g", "pga_gal", "speed_kmh", "duration_s",
+                                            "seed", "out", "history", "campaign"};
+
+/* "key=value\n" of every key of the job that can change its model, in the job's order. */
+static char *model_signature(const struct kvfile *kv)
+{
+    size_t n = 1;
+    for (size_t i = 0; i < kv->count; i++)
+        n += strlen(kv->entries[i].key) + strlen(kv->entries[i].value) + 2;
+    char *sig = malloc(n), *at = sig;
+    if (!sig)
+        return NULL;
+    *at = '\0';
+    for (size_t i = 0; i < kv->count; i++) {
+        size_t k = 0, nk = sizeof run_only_keys / sizeof run_only_keys[0];
+        while (k < nk && strcmp(kv->entries[i].key, run_only_keys[k]))
+            k++;
+        if (k == nk)
+            at += sprintf(at, "%s=%s\n", kv->entries[i].key, kv->entries[i].value);
+    }
+    return sig;
+}
+
+/* The job's model built from its params files (solver_check_params) unless a grid point
+ * before it builds the same one. */
+static int check_model(struct plan *p, struct job *j)
+{
+    char *sig = model_signature(&j->keys);
+    if (!sig)
+        return error_run("out of memory");
+    size_t i = 0;
+    while (i < p->n_models && strcmp(p->models[i], sig))
+        i++;
+    int rc = i < p->n_models ? RQ_OK : solver_check_params(j);
+    if (rc == RQ_OK && i == p->n_models)
+        rc = strlist_push(&p->models, &p->n_models, &p->models_alloc, sig);
+    free(sig);
+    return rc;
+}
+
 /* A grid point checked as 'solve' would check it — its common keys, every key of its
- * model known (a misspelt solver.KEY names the campaign's line) — and its ID. The job
- * takes kv over. */
-static int check_job(struct kvfile *kv, char *id)
+ * model known (a misspelt solver.KEY names the campaign's line), its params files'
+ * values (check_model) — and its ID. The job takes kv over. */
+static int check_job(struct plan *p, struct kvfile *kv, char *id)
 {
     struct job j;
     int rc = job_from_keys(&j, kv);
     if (rc == RQ_OK)
         rc = solver_check_keys(&j);
+    if (rc == RQ_OK)
+        rc = check_model(p, &j);
     if (rc == RQ_OK)
         memcpy(id, j.id, 17);
     job_release(&j);
@@ -170,7 +217,7 @@ static int compute_ids(struct plan *p)
         struct kvfile kv;
         if ((rc = campaign_job(&p->c, k, &kv)) < 0)
             return rc;
-        rc = check_job(&kv, p->ids[k]);
+        rc = check_job(p, &kv, p->ids[k]);
         kvfile_release(&kv);
     }
     if (rc < 0)
@@ -409,6 +456,9 @@ int cmd_plan(int argc, char **argv)
     if (p.have_stage)       /* a failed plan queues nothing of its grid */
         stage_clean(&p);
     free(p.ids);
+    for (size_t i = 0; i < p.n_models; i++)
+        free(p.models[i]);
+    free(p.models);
     ladder_plan_release(&p.ladder);
     journal_summary_release(&p.js);
     if (p.have_queue)

@@ -229,6 +229,12 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
     int rc = contact_profile_keys(kv, &ask, &pair);
     if (rc < 0)
         return rc;
+    if (!strcmp(pair.wheel, "cone")) {   /* the job's own word was refused with its keys */
+        const struct kv_entry *e = kvfile_find(kv, "wheel_profile");
+        return error_input(kv->path, e ? e->line : 0, "wheel_profile = cone: the cone-and-flange "
+                           "wheel is the 2D model's (its cone_* keys are in the 2D params files); "
+                           "model 3d takes a profile file");
+    }
     char buf[1024];
     if ((rc = profile_load(&m->wheel_profile, profile_path(pair.wheel, kv->path, buf, sizeof buf))) < 0 ||
         (rc = profile_load(&m->rail_profile, profile_path(pair.rail, kv->path, buf, sizeof buf))) < 0)

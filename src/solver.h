@@ -68,6 +68,14 @@ int testjob_run(struct job *job, struct peaks *out);
  * point, so a bad key is an input error at once, naming its FILE:LINE (the campaign's
  * line for a planned job). The models' own readers: */
 int solver_check_keys(struct job *job);
+/* The job's params files read and its model built as the run would build it (every value
+ * checked, the profile files loaded, no key of the file unused; in 3D also the
+ * irregularity spectrum of States A and B), nothing run: a bad value is bad input at the
+ * params file's FILE:LINE. plan calls it once per model a campaign's grid builds, so a
+ * bad file fails plan instead of every job at run time. */
+int solver_check_params(struct job *job);
+int solver_check_params_2d(struct job *job);
+int solver_check_params_3d(struct job *job);
 int solver_read_keys_2d(struct job *job);
 int solver_read_keys_3d(struct job *job);
 int testjob_read_keys(struct job *job);

@@ -334,6 +334,32 @@ static int integrate(struct run2d *r, const struct keys2d *k, double t_end, doub
     return integrator_cvode_run(&sys, &o, y, st);
 }
 
+/* The model of the job's params file, built as the run builds it, every key of the file
+ * used (a misspelt one is bad input at its line). */
+static int load_model(const struct job *job, const struct keys2d *k, struct kvfile *params,
+                      struct model2d *m)
+{
+    char beside[4200];
+    int rc = kvfile_read(params, params_path(job, beside, sizeof beside));
+    if (rc < 0 || (rc = model2d_init(m, params, &k->opt)) < 0)
+        return rc;
+    if ((rc = kvfile_check_unused(params)) < 0)
+        model2d_release(m);
+    return rc;
+}
+
+int solver_check_params_2d(struct job *job)
+{
+    struct keys2d k;
+    struct kvfile params = {0};
+    struct model2d m;
+    int rc = read_keys(job, &k);
+    if (rc == RQ_OK && (rc = load_model(job, &k, &params, &m)) == RQ_OK)
+        model2d_release(&m);
+    kvfile_release(&params);
+    return rc;
+}
+
 int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
 {
     struct kvfile params = {0};
@@ -343,15 +369,10 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
     struct integrator_stats st = {0};
     int rc, model_ready = 0, ix_ready = 0;
     double y[MODEL2D_MAX_STATE];
-    if ((rc = read_keys(job, &k)) < 0)
-        goto done;
-    char beside[4200];
-    if ((rc = kvfile_read(&params, params_path(job, beside, sizeof beside))) < 0)
-        goto done;
-    if ((rc = model2d_init(&r.model, &params, &k.opt)) < 0)
+    if ((rc = read_keys(job, &k)) < 0 || (rc = load_model(job, &k, &params, &r.model)) < 0)
         goto done;
     model_ready = 1;
-    if ((rc = kvfile_check_unused(&params)) < 0 || (rc = solver_keys_motion(job, &rec, out)) < 0 ||
+    if ((rc = solver_keys_motion(job, &rec, out)) < 0 ||
         (rc = solver_keys_vertical(job, &rec, &vrec, &r.model.ground_z,
                                    &r.model.ground_z_factor)) < 0)
         goto done;

@@ -560,17 +560,24 @@ static int setup_indices(struct run3d *r, const struct model3d_static_info *info
     return RQ_OK;
 }
 
-static int load_irregularity(const struct keys3d *k, long seed, struct irregularity *irr)
+/* The irregularity_params file's spectrum, every key of the file used. */
+static int read_spectrum(const struct keys3d *k, struct irregularity_spectrum *spec)
 {
     struct kvfile kv = {0};
-    struct irregularity_spectrum spec;
     char beside[4200];
     int rc = kvfile_read(&kv, datadir_find(k->irr_params, beside, sizeof beside));
     if (rc >= 0)
-        rc = irregularity_spectrum_read(&spec, &kv);
+        rc = irregularity_spectrum_read(spec, &kv);
     if (rc >= 0)
         rc = kvfile_check_unused(&kv);
     kvfile_release(&kv);
+    return rc;
+}
+
+static int load_irregularity(const struct keys3d *k, long seed, struct irregularity *irr)
+{
+    struct irregularity_spectrum spec;
+    int rc = read_spectrum(k, &spec);
     if (rc < 0)
         return rc;
     spec.scale = k->irr_scale;
@@ -580,6 +587,44 @@ static int load_irregularity(const struct keys3d *k, long seed, struct irregular
     if (!isnan(peak_m))
         irregularity_scale_peak(irr, peak_m * k->irr_scale);
     return RQ_OK;
+}
+
+/* The model of the params file, built as the run builds it, every key of the file used
+ * (a misspelt one is bad input at its line) and the integrator one that can run it. */
+static int load_model(const struct job *job, const struct keys3d *k, struct kvfile *params,
+                      struct model3d *m)
+{
+    char beside[4200];
+    int rc = kvfile_read(params, datadir_find(k->params, beside, sizeof beside));
+    if (rc < 0 || (rc = model3d_init(m, params, &k->opt)) < 0)
+        return rc;
+    if ((rc = kvfile_check_unused(params)) == RQ_OK && m->track == MODEL3D_TRACK_FE &&
+        !strcmp(k->integrator, "zhai")) {
+        const struct kv_entry *e = kvfile_find(&job->keys, "integrator");
+        rc = error_input(job->keys.path, e ? e->line : 0, "integrator zhai: not on track = fe "
+                         "(its moving window restarts the integration at every slab: cvode)");
+    }
+    if (rc < 0)
+        model3d_release(m);
+    return rc;
+}
+
+int solver_check_params_3d(struct job *job)
+{
+    struct keys3d k;
+    struct kvfile params = {0};
+    struct irregularity_spectrum spec;
+    struct model3d *m = calloc(1, sizeof *m);
+    if (!m)
+        return error_run("out of memory");
+    int rc = read_keys(job, &k);
+    if (rc == RQ_OK && (rc = load_model(job, &k, &params, m)) == RQ_OK)
+        model3d_release(m);
+    if (rc == RQ_OK && k.irregularity)
+        rc = read_spectrum(&k, &spec);
+    kvfile_release(&params);
+    free(m);
+    return rc;
 }
 
 int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
@@ -594,22 +639,9 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     double yv[MODEL3D_NY], *y = NULL;
     if (!r)
         return error_run("out of memory");
-    if ((rc = read_keys(job, &k)) < 0)
-        goto done;
-    char beside[4200];
-    if ((rc = kvfile_read(&params, datadir_find(k.params, beside, sizeof beside))) < 0)
-        goto done;
-    if ((rc = model3d_init(&r->model, &params, &k.opt)) < 0)
+    if ((rc = read_keys(job, &k)) < 0 || (rc = load_model(job, &k, &params, &r->model)) < 0)
         goto done;
     model_ready = 1;
-    if ((rc = kvfile_check_unused(&params)) < 0)
-        goto done;
-    if (r->model.track == MODEL3D_TRACK_FE && !strcmp(k.integrator, "zhai")) {
-        const struct kv_entry *e = kvfile_find(&job->keys, "integrator");
-        rc = error_input(job->keys.path, e ? e->line : 0, "integrator zhai: not on track = fe "
-                         "(its moving window restarts the integration at every slab: cvode)");
-        goto done;
-    }
     if (k.irregularity && (rc = load_irregularity(&k, job->seed, &irr)) < 0)
         goto done;
     if (k.earthquake && ((rc = solver_keys_motion(job, &rec, out)) < 0 ||

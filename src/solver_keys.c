@@ -142,6 +142,13 @@ int solver_check_keys(struct job *job)
     return rc < 0 ? rc : kvfile_check_unused(&job->keys);
 }
 
+int solver_check_params(struct job *job)
+{
+    return !strcmp(job->model, "2d")   ? solver_check_params_2d(job)
+           : !strcmp(job->model, "3d") ? solver_check_params_3d(job)
+                                       : RQ_OK;
+}
+
 double solver_keys_max_step(const struct record *ground)
 {
     return ground && ground->npts ? fmin(ground->dt_s, 0.01) : 0.01;

@@ -74,6 +74,34 @@ check "2D: a profile file that is nowhere fails plan at its line" \
 printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.wheel_profile = models/profiles/s1002.prof, cone\n' >jobs/prof2.campaign
 rq plan jobs/prof2.campaign >o 2>e
 check "... and the program's own profile (from another folder) and the cone plan (2 jobs)" [ "$(qn prof2 pending)" -eq 2 ]
+# the values inside a params file are checked at plan too, once per model of the grid
+sed 's/^car_body_mass_kg = 15030 /car_body_mass_kg = -15030/' "$RQ_TOP/models/crh-2d.params" >neg.params
+line=$(grep -n '^car_body_mass_kg = -15030' neg.params | cut -d: -f1)
+printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01, 0.02\nparams = neg.params\n' >jobs/neg.campaign
+rq plan jobs/neg.campaign >o 2>e
+check "2D: a params file with a negative car body mass fails plan (exit 2) at the file's line" \
+    sh -c "[ $? -eq 2 ] && [ -n '$line' ] && grep -q \"^neg.params:$line: .*car_body_mass_kg = -15030 must be > 0\" e"
+check "... and queues nothing" [ ! -e jobs/neg ]
+cp "$RQ_TOP/models/crh-2d.params" typo.params && echo 'car_body_mas_kg = 15030' >>typo.params
+line=$(wc -l <typo.params)
+printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nparams = typo.params\n' >jobs/ptypo.campaign
+rq plan jobs/ptypo.campaign >o 2>e
+check "2D: a misspelt key of the params file fails plan at its line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^typo.params:$line: .*unknown key 'car_body_mas_kg'\" e"
+sed 's|^wheel_profile = .*|wheel_profile = cone|' "$RQ_TOP/models/crh-3d.params" >cone3d.params
+line=$(grep -n '^wheel_profile = cone' cone3d.params | cut -d: -f1)
+printf 'model = 3d\nstates = C\nrecords = sine:5:2\npga_g = 0.01\nparams = cone3d.params\n' >jobs/cone3d.campaign
+rq plan jobs/cone3d.campaign >o 2>e
+check "3D: a params file saying wheel_profile = cone fails plan at the file's line" \
+    sh -c "[ $? -eq 2 ] && [ -n '$line' ] && grep -q \"^cone3d.params:$line: .*wheel_profile = cone: .*model 3d takes a profile file\" e"
+sed 's/^k = 0.25/k = -0.25/' "$RQ_TOP/models/irregularity-class6.params" >irr.params
+printf 'model = 3d\nstates = C\nrecords = sine:5:2\npga_g = 0.01\nsolver.irregularity_params = irr.params\n' >jobs/irrc.campaign
+printf 'model = 3d\nstates = B\nrecords = sine:5:2\nspeeds_kmh = 100\npga_g = 0.01\nduration_s = 1\nsolver.irregularity_params = irr.params\n' >jobs/irrb.campaign
+rq plan jobs/irrc.campaign >o 2>e
+check "3D: State C does not read the irregularity spectrum (1 job planned)" [ "$(qn irrc pending)" -eq 1 ]
+rq plan jobs/irrb.campaign >o 2>e
+check "... State B fails plan at the spectrum's bad line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^irr.params:[0-9]*: .*\<k\>\" e && [ ! -e jobs/irrb ]"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
