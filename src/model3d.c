@@ -360,8 +360,11 @@ static void frame_of(const double *q, int b, struct model3d_frame *fr)
     double a[3] = {dof(q, idx[MODEL3D_ROLL]), spin ? 0.0 : dof(q, idx[MODEL3D_PITCH]),
                    dof(q, idx[MODEL3D_YAW])};
     for (int k = 0; k < 3; k++) {
-        fr->c[k] = cos(a[k]);
-        fr->s[k] = sin(a[k]);
+        /* an angle that is no DOF of the body is 0, whose cos and sin are 1 and 0
+         * exactly: no call (20 of the 45 angles of the vehicle and the rails) */
+        int dof_k = idx[MODEL3D_ROLL + k] >= 0 && !(k == 1 && spin);
+        fr->c[k] = dof_k ? cos(a[k]) : 1.0;
+        fr->s[k] = dof_k ? sin(a[k]) : 0.0;
     }
 }
 

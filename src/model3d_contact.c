@@ -212,7 +212,8 @@ int model3d_contact_force(const struct model3d *m, const struct model3d_frame *f
              * D + lw; the tangent along the point's angle in the rolled rail's frame */
             double lw[2], tg[2];
             to_track(&k, c->x_m - m->table.offset_m - k.ds, c->z_m + c->gap0_m, lw);
-            to_track(&k, cos(c->angle_rad), sin(c->angle_rad), tg);
+            double ca = cos(c->angle_rad), sa = sin(c->angle_rad);
+            to_track(&k, ca, sa, tg);
             double rwc[3] = {k.pw.rr[0], k.pw.rr[1] + lw[0], k.pw.rr[2] + lw[1]};
             double rrc[3] = {k.pr.rr[0], k.pr.rr[1] + k.d[0] + lw[0], k.pr.rr[2] + k.d[1] + lw[1]};
             struct model3d_point cw, cr;
@@ -226,7 +227,7 @@ int model3d_contact_force(const struct model3d *m, const struct model3d_frame *f
             double fc[2] = {0, 0}, fb[2] = {0, 0};
             if (s_creep > 0) {
                 double xi[3] = {slip[0] / V, slip[1] / V,
-                                (sigma * w[MODEL3D_YAW] * cos(c->angle_rad) - omega * sin(c->angle_rad)) / V};
+                                (sigma * w[MODEL3D_YAW] * ca - omega * sa) / V};
                 creep_force(m, n, xi, fc);
             }
             if (s_creep < 1)

@@ -48,14 +48,19 @@ static void springs_force(const struct model3d *m, const struct model3d_frame *f
 
 /* Secondary lateral bump stop of bogie i: car body against the bogie frame at the
  * bogie centre, the stop's height; returns the travel beyond the clearance. */
-static double stop_travel(const struct model3d *m, int i, const double *q, const double *v,
-                          struct model3d_point *pa, struct model3d_point *pb, double *d)
+static double stop_travel(const struct model3d *m, const struct model3d_frame *fr, int i, const double *q,
+                          const double *v, struct model3d_point *pa, struct model3d_point *pb, double *d)
 {
     int b = MODEL3D_BOGIE_FRONT + i;
     double ra[3] = {m->x_body_m[b], 0, m->stop_height_m - m->z_cg_m[MODEL3D_CAR]};
     double rb[3] = {0, 0, m->stop_height_m - m->z_cg_m[b]};
-    model3d_point_motion(q, v, MODEL3D_CAR, ra, pa);
-    model3d_point_motion(q, v, b, rb, pb);
+    if (fr) {
+        model3d_point_motion_in(fr, q, v, MODEL3D_CAR, ra, pa);
+        model3d_point_motion_in(fr, q, v, b, rb, pb);
+    } else {
+        model3d_point_motion(q, v, MODEL3D_CAR, ra, pa);
+        model3d_point_motion(q, v, b, rb, pb);
+    }
     *d = pa->u[1] - pb->u[1];
     return fabs(*d) - m->stop_clearance_m;
 }
@@ -63,10 +68,10 @@ static double stop_travel(const struct model3d *m, int i, const double *q, const
 /* The stop's push at travel e > 0 and travel rate de/dt (Kelvin-Voigt rubber: elastic
  * k e + k3 e^3 and viscous c de/dt, never pulling: while the stop springs back faster
  * than the rubber recovers, it leaves the car body). */
-static double stop_push(const struct model3d *m, int i, const double *q, const double *v,
-                        struct model3d_point *pa, struct model3d_point *pb, double *sign)
+static double stop_push(const struct model3d *m, const struct model3d_frame *fr, int i, const double *q,
+                        const double *v, struct model3d_point *pa, struct model3d_point *pb, double *sign)
 {
-    double d, e = stop_travel(m, i, q, v, pa, pb, &d);
+    double d, e = stop_travel(m, fr, i, q, v, pa, pb, &d);
     if (!m->stop_present || !(e > 0))
         return 0.0;
     *sign = d > 0 ? 1.0 : -1.0;
@@ -78,14 +83,15 @@ double model3d_stop_force(const struct model3d *m, int i, const double *y)
 {
     struct model3d_point pa, pb;
     double sign;
-    return stop_push(m, i, y, y + MODEL3D_NQ, &pa, &pb, &sign);
+    return stop_push(m, NULL, i, y, y + MODEL3D_NQ, &pa, &pb, &sign);
 }
 
-static void stops_force(const struct model3d *m, const double *q, const double *v, double *f)
+static void stops_force(const struct model3d *m, const struct model3d_frame *fr, const double *q,
+                        const double *v, double *f)
 {
     for (int i = 0; i < 2; i++) {
         struct model3d_point pa, pb;
-        double sign = 0, push = stop_push(m, i, q, v, &pa, &pb, &sign);
+        double sign = 0, push = stop_push(m, fr, i, q, v, &pa, &pb, &sign);
         if (push == 0.0)
             continue;
         double F[3] = {0, -sign * push, 0}, G[3] = {0, sign * push, 0};
@@ -122,7 +128,7 @@ int model3d_forces(const struct model3d *m, double t, const double *y, double ag
     struct model3d_frame fr[MODEL3D_ALL_BODIES];
     model3d_frames(q, fr);
     springs_force(m, fr, q, v, f);  /* the fasteners too, on the lumped track */
-    stops_force(m, q, v, f);
+    stops_force(m, fr, q, v, f);
     for (int w = 0; w < MODEL3D_WHEELS; w++)
         clamped |= model3d_contact_force(m, fr, t, w, q, v, z + 4 * w, f, zdot ? zdot + 4 * w : NULL,
                                          wheels ? &wheels[w] : NULL);
@@ -152,7 +158,7 @@ void model3d_events(const struct model3d *m, double t, const double *y, double g
     for (int i = 0; i < 2; i++) {
         struct model3d_point pa, pb;
         double d;
-        g[MODEL3D_WHEELS * MODEL3D_ZONES + i] = m->stop_present ? stop_travel(m, i, q, v, &pa, &pb, &d) : -1.0;
+        g[MODEL3D_WHEELS * MODEL3D_ZONES + i] = m->stop_present ? stop_travel(m, NULL, i, q, v, &pa, &pb, &d) : -1.0;
     }
 }
 
