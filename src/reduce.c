@@ -33,6 +33,7 @@ int reduce_add(struct reduce_set *s, const struct reduce_row *row)
 void reduce_release(struct reduce_set *s)
 {
     free(s->rows);
+    free(s->missing);
     memset(s, 0, sizeof *s);
 }
 
@@ -230,6 +231,49 @@ static int read_job_keys(struct reduce_row *row, const char *queue_dir, char **s
     return RQ_OK;
 }
 
+/* The State C grid point of a job file that has no result (failed, or not run yet) into
+ * s->missing; other jobs (States A, B, no PGA) are not levels of a curve. */
+static int add_missing(struct reduce_set *s, const char *path)
+{
+    struct kvfile kv = {0};
+    struct reduce_row row;
+    memset(&row, 0, sizeof row);
+    int rc = kvfile_read(&kv, path);
+    if (rc < 0)
+        return rc;
+    const char *model = "", *state = NULL, *record = "", *params = NULL;
+    double pga_g = NAN, pga_gal = NAN;
+    kvfile_get_string(&kv, "model", &model, 0);
+    kvfile_get_string(&kv, "state", &state, 0);
+    kvfile_get_string(&kv, "record", &record, 0);
+    kvfile_get_string(&kv, "params", &params, 0);
+    if ((rc = kvfile_get_double(&kv, "pga_g", &pga_g, 0)) < 0 ||
+        (rc = kvfile_get_double(&kv, "pga_gal", &pga_gal, 0)) < 0 ||
+        (rc = job_options(&kv, path, row.options, sizeof row.options)) < 0)
+        goto done;
+    snprintf(row.p.model, sizeof row.p.model, "%s", model);
+    snprintf(row.p.state, sizeof row.p.state, "%s", state ? state : "C");   /* 2D: State C */
+    snprintf(row.p.record, sizeof row.p.record, "%s", record);
+    snprintf(row.params, sizeof row.params, "%s", params ? params : "");
+    row.p.pga_gal = !isnan(pga_gal) ? pga_gal : pga_g * REDUCE_GAL_PER_G;
+    if (strcmp(row.p.state, "C") || isnan(row.p.pga_gal))
+        goto done;
+    if (s->n_missing == s->missing_alloc) {
+        size_t na = s->missing_alloc ? 2 * s->missing_alloc : 16;
+        struct reduce_row *m = realloc(s->missing, na * sizeof *m);
+        if (!m) {
+            rc = error_run("out of memory");
+            goto done;
+        }
+        s->missing = m;
+        s->missing_alloc = na;
+    }
+    s->missing[s->n_missing++] = row;
+done:
+    kvfile_release(&kv);
+    return rc;
+}
+
 /* An ID of the versions before 'j' IDs: 16 lowercase hex digits. */
 static int is_old_id(const char *s)
 {
@@ -291,7 +335,14 @@ int reduce_collect(struct reduce_set *s, const char *jobs_dir, const char *queue
         rc = list_dir(dir, ".job", &jobs, &njobs);
         if (rc < 0)
             goto fail;
+        for (size_t k = 0; k < njobs && rc == RQ_OK; k++) {
+            char path[4200];
+            snprintf(path, sizeof path, "%s/%s", dir, jobs[k]);
+            rc = add_missing(&got, path);
+        }
         free_names(jobs, njobs);
+        if (rc < 0)
+            goto fail;
         if (failed)
             got.queue_failed += njobs;
         else

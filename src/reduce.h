@@ -37,6 +37,10 @@ struct reduce_set {
     size_t old_ids;         /* results skipped: named by an all-hex ID (before 'j' IDs) */
     size_t queue_failed;    /* jobs in the queue's failed/: levels missing from curves */
     size_t queue_unfinished;/* jobs in pending/ or running/ */
+    /* The State C jobs among those, from their job files (keys, no peaks: pga_gal, model,
+     * record, params, options): levels missing from their curves (threshold.h). */
+    struct reduce_row *missing;
+    size_t n_missing, missing_alloc;
 };
 
 /* Collect every *.csv in jobs_dir (names beginning with '.' are skipped: temporaries).

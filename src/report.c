@@ -144,6 +144,10 @@ static void warning_sentence(FILE *fp, const struct threshold_row *g, int severa
     case THRESHOLD_NOT_REACHED:
         fprintf(fp, "not reached by any record up to %.1f gal.", g->c.max_level_gal);
         break;
+    case THRESHOLD_INCOMPLETE:
+        fprintf(fp, "not known: no record reaches it up to %.1f gal, and levels above that "
+                "failed or are not done (<code>railquake status</code>).", g->c.max_level_gal);
+        break;
     case THRESHOLD_NO_DATA:
         fputs("no State C result with a value of max Q/P.", fp);
         break;
@@ -332,6 +336,10 @@ static void threshold_cell(FILE *fp, const struct threshold_row *r)
     case THRESHOLD_NOT_REACHED:
         fprintf(fp, "not reached<br><small>&gt; %.1f</small>", r->c.max_level_gal);
         break;
+    case THRESHOLD_INCOMPLETE:
+        fprintf(fp, "incomplete<br><small>&gt; %.1f; %zu level%s above failed or not done</small>",
+                r->c.max_level_gal, r->c.missing_above, r->c.missing_above == 1 ? "" : "s");
+        break;
     case THRESHOLD_NO_DATA: fputs("\xe2\x80\x94", fp); break;
     }
     if (r->governing && r->record[0]) {
@@ -385,8 +393,8 @@ static void threshold_group(FILE *fp, const struct threshold_table *t, size_t fi
         if (!r->governing)
             record_label(fp, r->record);
         fputs("</td><td>", fp);
-        if (r->c.status == THRESHOLD_NOT_REACHED)
-            fprintf(fp, "not reached (&gt; %.1f)", r->c.max_level_gal);
+        if (threshold_unreached(r->c.status))
+            fprintf(fp, "%s (&gt; %.1f)", threshold_status_name(r->c.status), r->c.max_level_gal);
         else
             num(fp, r->c.status == THRESHOLD_AT_LOWEST ? "&le; %.1f" : "%.1f", r->c.pga_gal);
         fputs("</td><td>", fp);

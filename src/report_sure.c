@@ -82,8 +82,8 @@ static double elcentro_value(const struct reduce_set *s, const struct threshold_
 /* The crossing's PGA: interpolated, at most the lowest level, or not reached. */
 static void crossing_pga(FILE *fp, const struct threshold_crossing *c)
 {
-    if (c->status == THRESHOLD_NOT_REACHED)
-        fprintf(fp, "not reached (&gt; %.1f)", c->max_level_gal);
+    if (threshold_unreached(c->status))
+        fprintf(fp, "%s (&gt; %.1f)", threshold_status_name(c->status), c->max_level_gal);
     else
         report_put_number(fp, c->status == THRESHOLD_AT_LOWEST ? "&le; %.1f" : "%.1f", c->pga_gal);
 }
@@ -101,7 +101,7 @@ static void threshold_cell(FILE *fp, const struct threshold_row *g)
         report_put_record(fp, g->record);
     fputs("</td><td>", fp);
     double si = g->c.stop_impacts;
-    fputs(g->c.status == THRESHOLD_NOT_REACHED ? "\xe2\x80\x94"
+    fputs(threshold_unreached(g->c.status) ? "\xe2\x80\x94"
           : isnan(si) ? "not known" : si > 0 ? "<b>yes</b>" : "no", fp);
     fputs("</td>", fp);
 }
@@ -244,7 +244,7 @@ static void crossings_table(FILE *fp, const struct threshold_table *t,
         report_put_number(fp, "%.1f", r->c.upper_gal);
         double si = r->c.stop_impacts;
         fprintf(fp, "</td><td>%zu</td><td>%s</td></tr>\n", r->c.levels,
-                r->c.status == THRESHOLD_NOT_REACHED ? "\xe2\x80\x94"
+                threshold_unreached(r->c.status) ? "\xe2\x80\x94"
                 : isnan(si) ? "not known" : si > 0 ? "<b>yes</b>" : "no");
     }
     fputs("</table>\n", fp);

@@ -19,8 +19,14 @@ const char *threshold_status_name(enum threshold_status st)
     case THRESHOLD_AT_LOWEST: return "at lowest level";
     case THRESHOLD_NOT_REACHED: return "not reached";
     case THRESHOLD_NO_DATA: return "no data";
+    case THRESHOLD_INCOMPLETE: return "incomplete";
     }
     return "?";
+}
+
+int threshold_unreached(enum threshold_status st)
+{
+    return st == THRESHOLD_NOT_REACHED || st == THRESHOLD_INCOMPLETE;
 }
 
 static const char *const index_names[THRESHOLD_NINDEX] = {
@@ -83,6 +89,7 @@ void threshold_cross(const struct threshold_point *pts, size_t n, double limit,
     out->pga_gal = out->pga_g = out->pgv_cm_s = out->si_cm = NAN;
     out->lower_gal = out->upper_gal = out->max_level_gal = NAN;
     out->levels = 0;
+    out->missing_above = 0;
     out->stop_impacts = NAN;
     const struct threshold_point *prev = NULL;
     for (size_t i = 0; i < n; i++) {
@@ -229,8 +236,24 @@ static size_t curve_points(const struct reduce_row *const *rows, size_t n,
     return m;
 }
 
-static int add_curve(struct threshold_table *t, const struct reduce_row *const *rows, size_t n,
-                     const struct threshold_limits *lim, struct threshold_point *pts)
+/* A curve not reached up to its highest level is incomplete when levels of it above
+ * that failed or are not done (s->missing). */
+static void mark_incomplete(const struct reduce_set *s, const struct reduce_row *curve, struct threshold_row *row)
+{
+    if (row->c.status != THRESHOLD_NOT_REACHED)
+        return;
+    for (size_t i = 0; i < s->n_missing; i++)
+        row->c.missing_above += reduce_same_curve(curve, &s->missing[i]) &&
+                                s->missing[i].p.pga_gal > row->c.max_level_gal;
+    if (!row->c.missing_above)
+        return;
+    row->c.status = THRESHOLD_INCOMPLETE;
+    snprintf(row->note, sizeof row->note, "%zu level%s above %.4g gal failed or not done",
+             row->c.missing_above, row->c.missing_above == 1 ? "" : "s", row->c.max_level_gal);
+}
+
+static int add_curve(struct threshold_table *t, const struct reduce_set *s, const struct reduce_row *const *rows,
+                     size_t n, const struct threshold_limits *lim, struct threshold_point *pts)
 {
     for (size_t b = 0; b < lim->nix; b++) {
         enum threshold_index ix = lim->ix[b];
@@ -247,6 +270,7 @@ static int add_curve(struct threshold_table *t, const struct reduce_row *const *
             row.index = ix;
             row.limit = limits[k];
             threshold_cross(pts, m, limits[k], &row.c);
+            mark_incomplete(s, rows[0], &row);
             int rc = push_row(t, &row);
             if (rc < 0)
                 return rc;
@@ -269,7 +293,7 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
     memset(g, 0, sizeof *g);
     const struct threshold_row *best = NULL, *untested = NULL;
     double min_pgv = NAN, min_si = NAN, top = NAN;
-    int any_data = 0;
+    int any_data = 0, incomplete = 0;
     for (size_t i = first; i < last; i++) {
         const struct threshold_row *r = &t->rows[i];
         if (r->index != ix || r->limit != limit)
@@ -278,6 +302,7 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
         g->params = r->params;
         g->options = r->options;
         any_data |= r->c.status != THRESHOLD_NO_DATA;
+        incomplete |= r->c.status == THRESHOLD_INCOMPLETE;
         if (!isnan(r->c.max_level_gal))
             top = isnan(top) ? r->c.max_level_gal : fmax(top, r->c.max_level_gal);
         if (!is_bound(r->c.status))
@@ -300,10 +325,11 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
     if (!best) {
         g->record = "";
         threshold_cross(NULL, 0, limit, &g->c);
-        g->c.status = any_data ? THRESHOLD_NOT_REACHED : THRESHOLD_NO_DATA;
+        g->c.status = incomplete ? THRESHOLD_INCOMPLETE : any_data ? THRESHOLD_NOT_REACHED : THRESHOLD_NO_DATA;
         g->c.max_level_gal = top;
         if (any_data)
-            snprintf(g->note, sizeof g->note, "no record reaches %g up to %.4g gal", limit, top);
+            snprintf(g->note, sizeof g->note, "no record reaches %g up to %.4g gal%s", limit, top,
+                     incomplete ? "; levels of some failed or are not done" : "");
         return;
     }
     g->record = best->record;
@@ -313,7 +339,7 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
     /* A record stopped below the governing PGA might have crossed before it. */
     for (size_t i = first; i < last; i++) {
         const struct threshold_row *r = &t->rows[i];
-        if (r->index == ix && r->limit == limit && r->c.status == THRESHOLD_NOT_REACHED &&
+        if (r->index == ix && r->limit == limit && threshold_unreached(r->c.status) &&
             r->c.max_level_gal < best->c.pga_gal)
             untested = r;
     }
@@ -398,7 +424,7 @@ int threshold_compute(struct threshold_table *t, const struct reduce_set *s,
             size_t k = j;
             while (k < n && reduce_same_curve(c[j], c[k]))
                 k++;
-            rc = add_curve(t, c + j, k - j, &lim, pts);
+            rc = add_curve(t, s, c + j, k - j, &lim, pts);
             if (rc < 0)
                 goto fail;
             j = k;

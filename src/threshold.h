@@ -10,6 +10,9 @@
  *   reached            crossing between two levels
  *   at lowest level    the lowest level already reaches L: the threshold is at most it
  *   not reached        no level reaches L (up to max_level_gal)
+ *   incomplete         no level reaches L up to max_level_gal, and levels of the curve
+ *                      above it failed or are not done (reduce_set's missing): the curve
+ *                      may cross there, so it is not "not reached"
  *   no data            no level has a value
  * Per parameter set (model, params) the governing row is the minimum over records: the
  * warning threshold for that limit. The paper's design limit Q/P = 0.20 (half the 0.4
@@ -36,7 +39,10 @@ enum threshold_status {
     THRESHOLD_AT_LOWEST,
     THRESHOLD_NOT_REACHED,
     THRESHOLD_NO_DATA,
+    THRESHOLD_INCOMPLETE,
 };
+/* not reached or incomplete: no crossing up to max_level_gal */
+int threshold_unreached(enum threshold_status st);
 
 /* The threshold bases: the index a threshold is read from (peaks.h columns).
  *   max_qp         Q/P per wheel, raw peak (the paper's)
@@ -63,6 +69,7 @@ struct threshold_crossing {
     double max_level_gal;                     /* highest level with a value */
     size_t levels;                            /* levels with a value */
     double stop_impacts;    /* of the first level reaching the limit: > 0 stop-governed */
+    size_t missing_above;   /* incomplete: the levels above max_level_gal without a result */
 };
 
 /* pts sorted by pga_gal ascending; levels whose value is NaN are skipped. */

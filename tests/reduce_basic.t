@@ -109,4 +109,20 @@ rq reduce jobs/demo >/dev/null 2>&1
 check "reduce jobs/demo (campaign directory)" [ $? -eq 0 ]
 rq reduce results/demo >/dev/null 2>&1
 check "reduce results/demo (results directory)" [ $? -eq 0 ]
+
+# a level above the highest result failed: kobe's 0.25 (not reached up to 98.1 gal) may
+# cross there, so it is "incomplete", not "not reached"; a failed job of another
+# record changes nothing of kobe's
+mkdir -p jobs/demo/queue/failed
+printf 'model = 2d\nrecord = records/kobe-1995-kjma-kjm000.rec\npga_g = 0.12\n' >jobs/demo/queue/failed/j0000000000000f1.job
+printf 'model = 2d\nrecord = records/other.rec\npga_g = 0.2\n' >jobs/demo/queue/failed/j0000000000000f2.job
+rq reduce demo >reduce.out 2>reduce.err
+check "reduce with failed jobs: exit 0, saying so" sh -c "[ $? -eq 0 ] && grep -q '2 jobs of demo failed' reduce.err"
+tr -d '\r' <"$out/thresholds.csv" >thr2.csv
+check "kobe's 0.25 is 'incomplete', the failed level named in its note" \
+    grep -q '^record,2d,,records/kobe-1995-kjma-kjm000.rec,max_qp,0.25,incomplete,.*1 level above 98.07 gal failed or not done' thr2.csv
+check "... its 0.20, reached at 90 gal, stays reached" \
+    grep -q '^record,2d,,records/kobe-1995-kjma-kjm000.rec,max_qp,0.2,reached,90,' thr2.csv
+check "... the report says incomplete" grep -q 'incomplete' "$out/report.html"
+rm -r jobs/demo/queue/failed
 done_testing

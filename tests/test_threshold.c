@@ -211,6 +211,59 @@ static void test_untested_record(void)
     reduce_release(&s);
 }
 
+/* Levels without a result: y runs 10-40 gal (max Q/P 0.04-0.10) and its 50 and 60 gal
+ * jobs failed, x's 70 gal job is not done below x's crossing. y's 0.20 is "incomplete",
+ * not "not reached"; x's 0.20 still crosses between its levels; the governing dP/P 0.3,
+ * which no record reaches, is incomplete too; a failed job of another params set, or
+ * below y's highest level, leaves y "not reached". */
+static void test_missing_levels(void)
+{
+    struct reduce_set s = {0};
+    for (int i = 1; i <= 10; i++) {
+        struct reduce_row x = make_row("x.rec", "C", 10.0 * i, 0.01 + 0.0035 * 10 * i, 0, 0.1);
+        if (i != 7)
+            reduce_add(&s, &x);
+        struct reduce_row y = make_row("y.rec", "C", 10.0 * i, 0.002 * 10 * i + 0.02, 0, 0.1);
+        if (i <= 4)
+            reduce_add(&s, &y);
+    }
+    struct reduce_row m[4] = {make_row("y.rec", "C", 50.0, NAN, NAN, 0.1), make_row("y.rec", "C", 60.0, NAN, NAN, 0.1),
+                              make_row("x.rec", "C", 70.0, NAN, NAN, 0.1), make_row("y.rec", "C", 90.0, NAN, NAN, 0.1)};
+    snprintf(m[3].params, sizeof m[3].params, "other.params");
+    s.missing = m;
+    s.n_missing = 4;
+    struct threshold_limits lim;
+    struct threshold_table t;
+    threshold_limits_default(&lim);
+    ok(threshold_compute(&t, &s, &lim) == RQ_OK, "threshold table with missing levels");
+    const struct threshold_row *y = find(&t, 0, "y.rec", THRESHOLD_QP, 0.20);
+    ok(y && y->c.status == THRESHOLD_INCOMPLETE && y->c.missing_above == 2 && y->c.max_level_gal == 40.0,
+       "y, run to 40 gal, its 50 and 60 gal jobs failed: 0.20 incomplete, 2 levels missing");
+    ok(y && strstr(y->note, "2 levels above 40 gal failed or not done") != NULL, "... said in its note");
+    ok(!strcmp(threshold_status_name(THRESHOLD_INCOMPLETE), "incomplete"), "... written 'incomplete'");
+    const struct threshold_row *x = find(&t, 0, "x.rec", THRESHOLD_QP, 0.20);
+    ok(x && x->c.status == THRESHOLD_REACHED && fabs(x->c.pga_gal - 54.2857142857) < 1e-6,
+       "x crosses 0.20 at 54.3 gal between its levels (its 70 gal job missing above)");
+    const struct threshold_row *g = find(&t, 1, NULL, THRESHOLD_QP, 0.20);
+    ok(g && g->c.status == THRESHOLD_REACHED && strstr(g->note, "y.rec") != NULL,
+       "governing 0.20: x's crossing, y named as run only up to 40 gal");
+    const struct threshold_row *g5 = find(&t, 1, NULL, THRESHOLD_UNLOADING, 0.3);
+    ok(g5 && g5->c.status == THRESHOLD_INCOMPLETE && strstr(g5->note, "not done") != NULL,
+       "governing dP/P 0.3, reached by no record (y's curve incomplete): incomplete");
+    threshold_release(&t);
+    s.n_missing = 1;
+    m[0].p.pga_gal = 30.0;   /* below y's highest level */
+    m[0].params[0] = '\0';
+    threshold_compute(&t, &s, &lim);
+    y = find(&t, 0, "y.rec", THRESHOLD_QP, 0.20);
+    ok(y && y->c.status == THRESHOLD_NOT_REACHED && y->c.missing_above == 0,
+       "a missing level below the highest run leaves 'not reached'");
+    threshold_release(&t);
+    s.missing = NULL;
+    s.n_missing = 0;
+    reduce_release(&s);
+}
+
 /* Stop-governed: the run at the first level reaching the limit struck the bump stop.
  * x crosses 0.2 at 50 gal (its 50 gal run has 3 impacts, those below none); y crosses
  * later at 75 gal, without impacts. Not monotonic above (0.25 at 50, 0.15 at 60): the
@@ -294,6 +347,7 @@ int main(void)
     test_cross_shapes();
     test_table();
     test_untested_record();
+    test_missing_levels();
     test_stop_governed();
     test_derailed();
     test_limits();
