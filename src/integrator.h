@@ -83,9 +83,15 @@ struct integrator_options {
     void *sample_user;
 };
 
+/* Restarts at roots stop while INTEGRATOR_ROOT_BURST of them fall within
+ * INTEGRATOR_ROOT_BURST_S of model time (integrator_cvode.c, root_chatter). */
+#define INTEGRATOR_ROOT_BURST 8
+#define INTEGRATOR_ROOT_BURST_S 1e-6
 struct integrator_stats {
     long steps, rhs_evals, jac_evals, lin_setups, newton_iters, newton_fails, error_fails;
     long root_events;
+    long root_chatter;          /* CVODE: roots not restarted at (integrator_cvode.c) */
+    double root_times[INTEGRATOR_ROOT_BURST];   /* CVODE: the last roots' times */
     int colours;                /* CVODE: columns groups of the FD Jacobian */
     /* CVODE: KLU's factor entries (L + U + off-diagonal) of I - gamma J at t0 (reduced
      * by the kinematic rows with rate_of: of the reduced matrix, of order klu_order) with

@@ -338,6 +338,23 @@ static int collect_stats(void *mem, struct cv_user *u, struct integrator_stats *
     return RQ_OK;
 }
 
+/* Restarts at roots stop while they chatter: INTEGRATOR_ROOT_BURST roots within
+ * INTEGRATOR_ROOT_BURST_S of model time. A root function that flips back at every restart (a wheel's contact point
+ * passing from its tread to its flange label and back, the state on the flange zone's
+ * edge: each restart's first, tiny step crosses it again) would otherwise restart CVODE
+ * thousands of times at one instant: 15,625 restarts within 1 us at t = 1.7956 s of a
+ * 3D job at 300 km/h (5-cycle 1.12 Hz sine, 0.08 g; its 0.07 g run never ended). Without
+ * the restart CVODE steps on through the edge at the size its error test allows. Runs
+ * whose roots are further apart restart at every root as before. */
+static int root_chatter(struct integrator_stats *st, double t)
+{
+    double oldest = st->root_times[st->root_events % INTEGRATOR_ROOT_BURST];
+    st->root_times[st->root_events % INTEGRATOR_ROOT_BURST] = t;
+    int chatter = st->root_events >= INTEGRATOR_ROOT_BURST && t - oldest < INTEGRATOR_ROOT_BURST_S;
+    st->root_chatter += chatter;
+    return chatter;
+}
+
 static int cv_setup(void *mem, const struct integrator_system *sys,
                     const struct integrator_options *opt, N_Vector y, N_Vector atol,
                     struct cv_user *u, SUNMatrix J, SUNLinearSolver ls)
@@ -475,10 +492,9 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
         if ((rc = emit_samples(mem, opt, t, &k, ys, n_samples)) != 0)
             goto fail;
         rc = RQ_ERR_RUN;
-        if (flag == CV_ROOT_RETURN && opt->reinit_at_roots && t < opt->t_end) {
-            if (collect_stats(mem, &u, st) < 0 || check(CVodeReInit(mem, t, y), "CVodeReInit") < 0)
-                goto fail;
-        }
+        if (flag == CV_ROOT_RETURN && opt->reinit_at_roots && t < opt->t_end && !root_chatter(st, t) &&
+            (collect_stats(mem, &u, st) < 0 || check(CVodeReInit(mem, t, y), "CVodeReInit") < 0))
+            goto fail;
         if (t >= t_remap && t < opt->t_end) {
             /* the stop time was reached: re-index, restart, set the next stop */
             if ((rc = opt->remap(t, N_VGetArrayPointer(y), opt->sample_user)) != 0)

@@ -20,6 +20,8 @@
  * times their tolerance; 10: the FE track's Jacobian coupling at the wheels' place; 11:
  * valley_law = overlap in every params file (contact.h); 12: the FE track's rail slopes at
  * 27 / (4 Le) times the displacements' tolerance (model3d_fe.c; the 2D model and the
- * rigid and lumped tracks give solver-11's numbers bit for bit) */
-#define RQ_SOLVER_VERSION "solver-12"
+ * rigid and lumped tracks give solver-11's numbers bit for bit); 13: no CVODE restart at
+ * roots that chatter (integrator_cvode.c; a run without 8 roots within 1 us gives
+ * solver-12's numbers bit for bit, the 2D model's always) */
+#define RQ_SOLVER_VERSION "solver-13"
 #endif

@@ -95,4 +95,12 @@ check "valley_law=vertical is bad input (exit 2) naming the words there are" \
 rq solve model=3d state=C record=sine:1:1 pga_g=0.05 max_order=6 >/dev/null 2>"$RQ_TMP/err"
 check "max_order=6 is bad input (exit 2)" test $? -eq 2
 check "... and the message names the key" grep -q "max_order = 6" "$RQ_TMP/err"
+# restarts at roots that chatter stop (integrator_cvode.c): at 300 km/h a 1.12 Hz sine of
+# 0.08 g puts wheel 6's contact point on the flange zone's edge at t = 1.7956 s, where
+# each restart's first step crossed it again: 15,697 restarts, 21,351 steps and 1.39
+# million right-hand sides in 2.3 s of motion (at 0.07 g the job never ended)
+c=$RQ_TMP/chatter.csv
+timeout 120 "$RQ_BIN" solve model=3d state=C speed_kmh=300 record=sine:5:1.12 pga_g=0.08 duration_s=2.3 >"$c" 2>"$RQ_TMP/err"
+check "a flange-edge chatter at 300 km/h: exit 0 in $(col steps "$c") steps (21,351 while every root restarted), $(col rhs_evals "$c") right-hand sides" \
+    awk -v s="$(col steps "$c")" -v r="$(col rhs_evals "$c")" 'BEGIN { exit !(s > 0 && s < 10000 && r < 300000) }'
 done_testing
