@@ -91,7 +91,6 @@ struct integrator_stats {
     long steps, rhs_evals, jac_evals, lin_setups, newton_iters, newton_fails, error_fails;
     long root_events;
     long root_chatter;          /* CVODE: roots not restarted at (integrator_cvode.c) */
-    double root_times[INTEGRATOR_ROOT_BURST];   /* CVODE: the last roots' times */
     int colours;                /* CVODE: columns groups of the FD Jacobian */
     /* CVODE: KLU's factor entries (L + U + off-diagonal) of I - gamma J at t0 (reduced
      * by the kinematic rows with rate_of: of the reduced matrix, of order klu_order) with

@@ -346,10 +346,10 @@ static int collect_stats(void *mem, struct cv_user *u, struct integrator_stats *
  * 3D job at 300 km/h (5-cycle 1.12 Hz sine, 0.08 g; its 0.07 g run never ended). Without
  * the restart CVODE steps on through the edge at the size its error test allows. Runs
  * whose roots are further apart restart at every root as before. */
-static int root_chatter(struct integrator_stats *st, double t)
+static int root_chatter(double last[INTEGRATOR_ROOT_BURST], struct integrator_stats *st, double t)
 {
-    double oldest = st->root_times[st->root_events % INTEGRATOR_ROOT_BURST];
-    st->root_times[st->root_events % INTEGRATOR_ROOT_BURST] = t;
+    double *slot = &last[st->root_events % INTEGRATOR_ROOT_BURST], oldest = *slot;
+    *slot = t;
     int chatter = st->root_events >= INTEGRATOR_ROOT_BURST && t - oldest < INTEGRATOR_ROOT_BURST_S;
     st->root_chatter += chatter;
     return chatter;
@@ -478,6 +478,7 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
     k = 1;
     rc = RQ_ERR_RUN;
     long n_remap = 0, jac_every = 0;
+    double root_t[INTEGRATOR_ROOT_BURST] = {0};   /* the last roots' times (root_chatter) */
     double t_remap = next_remap(opt, n_remap);
     if (t_remap < opt->t_end && check(CVodeSetStopTime(mem, t_remap), "CVodeSetStopTime") < 0)
         goto fail;
@@ -492,7 +493,7 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
         if ((rc = emit_samples(mem, opt, t, &k, ys, n_samples)) != 0)
             goto fail;
         rc = RQ_ERR_RUN;
-        if (flag == CV_ROOT_RETURN && opt->reinit_at_roots && t < opt->t_end && !root_chatter(st, t) &&
+        if (flag == CV_ROOT_RETURN && opt->reinit_at_roots && t < opt->t_end && !root_chatter(root_t, st, t) &&
             (collect_stats(mem, &u, st) < 0 || check(CVodeReInit(mem, t, y), "CVodeReInit") < 0))
             goto fail;
         if (t >= t_remap && t < opt->t_end) {
