@@ -167,6 +167,9 @@ int model2d_contact_init(struct model2d *m, const struct model2d_params *p, cons
  * N -> 0 branch, whose sgn(z) switch would chatter about z = 0 (the slip of an open
  * zone is meaningless). The zone closes again with an unstrained bristle. */
 #define BRISTLE_OPEN_RELAX_S 1e-3
+/* Half-width of the band of contact angles shared by the two bristles (zone_shares;
+ * chosen: 0.05 rad, CONTACT_ZONE_FADE_RAD). */
+#define MODEL2D_ZONE_BLEND_RAD 0.05
 
 /* The zone (and bristle) of a contact point: its own kind, flange from the
  * flange-zone angle up, tread below; so two points of one kind (the crown and the
@@ -175,6 +178,20 @@ int model2d_contact_init(struct model2d *m, const struct model2d_params *p, cons
 static int point_zone(const struct model2d *m, const struct contact_point *c)
 {
     return c->angle_rad >= m->table.flange_zone_rad ? MODEL2D_FLANGE : MODEL2D_TREAD;
+}
+
+/* A point's shares of its normal load carried by the tread's and the flange's
+ * bristles: its zone's alone beyond MODEL2D_ZONE_BLEND_RAD of the flange-zone angle,
+ * a smoothstep between, so a contact passing that angle hands its tangential force
+ * from one bristle to the other over the band instead of at once (on the flange root,
+ * where the contact rests at about that angle, the jump between the two bristles'
+ * forces stopped CVODE's Newton iteration for 0.1 s of a 0.32 g run). */
+static void zone_shares(const struct model2d *m, const struct contact_point *c, double share[MODEL2D_ZONES])
+{
+    double u = (c->angle_rad - m->table.flange_zone_rad) / MODEL2D_ZONE_BLEND_RAD;
+    double f = u <= -1 ? 0.0 : u >= 1 ? 1.0 : 0.5 + u * (0.75 - 0.25 * u * u);
+    share[MODEL2D_FLANGE] = f;
+    share[MODEL2D_TREAD] = 1.0 - f;
 }
 
 static int point_exists(const struct contact_point *c)
@@ -216,7 +233,7 @@ static double wheel_energy(const struct model2d *m, const struct contact_geometr
 
 /* One contact point's levers and tangent (track axes) and its normal load. */
 struct point_load {
-    double n, lw[2], lr[2], t[2], slip, delta, gap, angle;
+    double n, lw[2], lr[2], t[2], slip, delta, gap, angle, share[MODEL2D_ZONES];
     int zone;
 };
 
@@ -268,9 +285,13 @@ int model2d_contact_force(const struct model2d *m, int w, const struct model2d_p
         double vw[2] = {k.vw[0] - k.ww * p->lw[1], k.vw[1] + k.ww * p->lw[0]};
         double vr[2] = {k.vr[0] - k.wr * p->lr[1], k.vr[1] + k.wr * p->lr[0]};
         p->slip = p->t[0] * (vw[0] - vr[0]) + p->t[1] * (vw[1] - vr[1]);
-        nz[p->zone] += p->n;
-        sz[p->zone] += p->n > 0 ? p->n * p->slip : 0.0;
-        az[p->zone] += p->n * c->angle_rad;
+        zone_shares(m, c, p->share);
+        for (int z = 0; z < MODEL2D_ZONES; z++) {
+            double nw = p->n * p->share[z];
+            nz[z] += nw;
+            sz[z] += nw > 0 ? nw * p->slip : 0.0;
+            az[z] += nw * c->angle_rad;
+        }
         if (p->gap < min_gap)
             min_gap = p->gap;
     }
@@ -305,7 +326,10 @@ int model2d_contact_force(const struct model2d *m, int w, const struct model2d_p
     }
     for (int i = 0; i < np; i++) {
         const struct point_load *p = &pl[i];
-        double t = nz[p->zone] > 0 ? tz[p->zone] * p->n / nz[p->zone] : 0.0;
+        double t = 0;
+        for (int z = 0; z < MODEL2D_ZONES; z++)
+            if (nz[z] > 0 && p->share[z] > 0)
+                t += tz[z] * (p->n * p->share[z]) / nz[z];
         if (t == 0)
             continue;
         double aw[2] = {k.rw[0] + p->lw[0], k.rw[1] + p->lw[1]};

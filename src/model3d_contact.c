@@ -169,15 +169,103 @@ void model3d_contact_events(const struct model3d *m, double t, int wheel, const 
                                      : -1.0;
 }
 
-/* Contact forces of the wheel, per point (tread and flange labels of the table, each
- * with its bristles): the normal force as the generalised forces -N grad(delta) of the
- * Hertz potential through the exact kinematics above (as model2d_contact.c: (F_s, F_z)
- * at the tape-circle point and the rail origin, M = -N d delta/d dphi turning the
- * wheelset by +sigma M and the rail by -sigma M, and the rail frame's turn adding
- * sigma F_s D'_z - F_z D'_y to the rail's roll: to first order N (sin a, cos a) at the
- * contact point), times Hunt & Crossley's 1 + alpha d(delta)/dt; the tangential forces
- * (bristles or creep, longitudinal and along the point's tangent) at the contact point
- * on each body. */
+/* A point's shares of its normal load carried by the tread's bristles (0) and the
+ * flange's (1): its label's alone beyond MODEL3D_ZONE_BLEND_RAD of the flange-zone
+ * angle, a smoothstep between, so a contact passing that angle (the flange root's,
+ * where a flange contact rests) hands its tangential force from one bristle to the
+ * other over the band instead of at once (as model2d_contact.c). */
+#define MODEL3D_ZONE_BLEND_RAD 0.05
+static void zone_shares(const struct model3d *m, const struct contact_point *c, double share[MODEL3D_ZONES])
+{
+    double u = (c->angle_rad - m->table.flange_zone_rad) / MODEL3D_ZONE_BLEND_RAD;
+    double f = u <= -1 ? 0.0 : u >= 1 ? 1.0 : 0.5 + u * (0.75 - 0.25 * u * u);
+    share[1] = f;
+    share[0] = 1.0 - f;
+}
+
+/* One point's load and tangential kinematics (model3d_contact_force). */
+struct point_tangent {
+    double n, slip[2], tg[2], fc[2], share[MODEL3D_ZONES];
+    struct model3d_point cw, cr;
+};
+
+/* The tangential kinematics of point c, normal load n, of the wheel (k): the contact
+ * point from the wheel's tape circle lw and from the rail origin D + lw, the tangent
+ * along the point's angle in the rolled rail's frame, the slip of wheel over rail there,
+ * and Kalker's creep force at speed. */
+static void point_tangent(const struct model3d *m, const struct wheel_kin *k, const double *q, const double *v,
+                          const struct contact_point *c, double n, double s_creep, struct point_tangent *pt)
+{
+    double sigma = k->sigma, b0 = m->contact_semi_spacing_m, V = m->speed_m_s, lw[2];
+    const double *w = v + MODEL3D_DOF_PER_BODY * k->body;
+    pt->n = n;
+    to_track(k, c->x_m - m->table.offset_m - k->ds, c->z_m + c->gap0_m, lw);
+    double ca = cos(c->angle_rad), sa = sin(c->angle_rad);
+    to_track(k, ca, sa, pt->tg);
+    double rwc[3] = {k->pw.rr[0], k->pw.rr[1] + lw[0], k->pw.rr[2] + lw[1]};
+    double rrc[3] = {k->pr.rr[0], k->pr.rr[1] + k->d[0] + lw[0], k->pr.rr[2] + k->d[1] + lw[1]};
+    model3d_point_velocity(q, v, k->body, rwc, &pt->cw);
+    model3d_point_velocity(q, v, k->rail, rrc, &pt->cr);
+    double rr = c->radius_m > 0 ? c->radius_m : m->radius_ref_m;
+    double omega = V / m->radius_ref_m + w[MODEL3D_PITCH];
+    double vy = pt->cw.ud[1] - pt->cr.ud[1] - V * q[MODEL3D_DOF_PER_BODY * k->body + MODEL3D_YAW];
+    double vz = pt->cw.ud[2] - pt->cr.ud[2];
+    pt->slip[0] = V - omega * rr - sigma * b0 * w[MODEL3D_YAW];
+    pt->slip[1] = pt->tg[0] * vy + pt->tg[1] * vz;
+    pt->fc[0] = pt->fc[1] = 0.0;
+    if (s_creep > 0) {
+        double xi[3] = {pt->slip[0] / V, pt->slip[1] / V, (sigma * w[MODEL3D_YAW] * ca - omega * sa) / V};
+        creep_force(m, n, xi, pt->fc);
+    }
+    zone_shares(m, c, pt->share);
+}
+
+/* The bristles' forces (below the creep band's top): bristle set b at its points'
+ * load N_b = sum n_i share_ib and their load-weighted slip; fb[i] point i's part, in
+ * proportion to its load on each set (bit for bit a label's own point's where the
+ * shares are 0 or 1). An unloaded set relaxes. */
+static void bristle_forces(const struct model3d *m, const struct point_tangent *pt, const int *on, const double *z,
+                           double fb[MODEL3D_ZONES][2], double *zdot, int *sliding)
+{
+    double out[MODEL3D_ZONES][2] = {{0, 0}, {0, 0}}, load[MODEL3D_ZONES] = {0, 0};
+    for (int b = 0; b < MODEL3D_ZONES; b++) {
+        double slip[2] = {0, 0}, rate[2];
+        for (int i = 0; i < MODEL3D_ZONES; i++)
+            if (on[i])
+                load[b] += pt[i].n * pt[i].share[b];
+        for (int i = 0; i < MODEL3D_ZONES; i++)
+            if (on[i] && load[b] > 0)
+                for (int d = 0; d < 2; d++)
+                    slip[d] += pt[i].n * pt[i].share[b] / load[b] * pt[i].slip[d];
+        if (load[b] > 0) {
+            bristle_force(m, load[b], slip, z + 2 * b, out[b], rate, sliding);
+        } else {
+            rate[0] = -z[2 * b] / BRISTLE_OPEN_RELAX_S;
+            rate[1] = -z[2 * b + 1] / BRISTLE_OPEN_RELAX_S;
+        }
+        if (zdot) {
+            zdot[2 * b] = rate[0];
+            zdot[2 * b + 1] = rate[1];
+        }
+    }
+    for (int i = 0; i < MODEL3D_ZONES; i++)
+        for (int d = 0; d < 2; d++) {
+            fb[i][d] = 0.0;
+            for (int b = 0; b < MODEL3D_ZONES; b++)
+                if (on[i] && load[b] > 0 && pt[i].share[b] > 0)
+                    fb[i][d] += out[b][d] * (pt[i].n * pt[i].share[b] / load[b]);
+        }
+}
+
+/* Contact forces of the wheel, per point (tread and flange labels of the table): the
+ * normal force as the generalised forces -N grad(delta) of the Hertz potential through
+ * the exact kinematics above (as model2d_contact.c: (F_s, F_z) at the tape-circle point
+ * and the rail origin, M = -N d delta/d dphi turning the wheelset by +sigma M and the
+ * rail by -sigma M, and the rail frame's turn adding sigma F_s D'_z - F_z D'_y to the
+ * rail's roll: to first order N (sin a, cos a) at the contact point), times Hunt &
+ * Crossley's 1 + alpha d(delta)/dt; the tangential forces (the bristles of the two sets,
+ * shared by the points' loads, and creep at speed; longitudinal and along the point's
+ * tangent) at the contact point on each body. */
 int model3d_contact_force(const struct model3d *m, const struct model3d_frame *fr, double t,
                           int wheel, const double *q, const double *v, const double *z, double *f,
                           double *zdot, struct model3d_wheel *o)
@@ -185,17 +273,16 @@ int model3d_contact_force(const struct model3d *m, const struct model3d_frame *f
     struct wheel_kin k;
     wheel_kinematics(m, fr, t, wheel, q, v, &k);
     int body = k.body, rail = k.rail;
-    double sigma = k.sigma, b0 = m->contact_semi_spacing_m;
+    double sigma = k.sigma;
     struct contact_geometry g;
     int clamped = contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &g) != 0;
-    const double *w = v + MODEL3D_DOF_PER_BODY * body;
-    double V = m->speed_m_s, min_gap = INFINITY, cx = 0, ct = 0, fs = 0, fzn = 0, mr = 0;
+    double min_gap = INFINITY, cx = 0, ct = 0, fs = 0, fzn = 0, mr = 0;
     double tw[3] = {0, 0, 0};
     double s_creep = model3d_creep_weight(m);
-    int open = 0, sliding = 0;
+    int open = 0, sliding = 0, on[MODEL3D_ZONES] = {0, 0};
+    struct point_tangent pt[MODEL3D_ZONES];
     for (int zone = 0; zone < MODEL3D_ZONES; zone++) {
         const struct contact_point *c = zone == 0 ? &g.tread : &g.flange;
-        const double *zb = z + 2 * zone;
         double gap = CONTACT_NO_POINT_GAP_M, dd[3] = {0, 0, 0}, delta = -1.0, n = 0;
         if (point_exists(c)) {
             delta = contact_point_delta(c, m->gap_ref_m, k.dz, &gap, dd);
@@ -206,50 +293,9 @@ int model3d_contact_force(const struct model3d *m, const struct model3d_frame *f
         fs -= n * dd[0];
         fzn -= n * dd[1];
         mr -= n * dd[2];
-        double ft2[2] = {0, 0}, rate[2] = {0, 0};
-        if (m->creep && n > 0) {
-            /* the contact point: from the wheel's tape circle lw, from the rail origin
-             * D + lw; the tangent along the point's angle in the rolled rail's frame */
-            double lw[2], tg[2];
-            to_track(&k, c->x_m - m->table.offset_m - k.ds, c->z_m + c->gap0_m, lw);
-            double ca = cos(c->angle_rad), sa = sin(c->angle_rad);
-            to_track(&k, ca, sa, tg);
-            double rwc[3] = {k.pw.rr[0], k.pw.rr[1] + lw[0], k.pw.rr[2] + lw[1]};
-            double rrc[3] = {k.pr.rr[0], k.pr.rr[1] + k.d[0] + lw[0], k.pr.rr[2] + k.d[1] + lw[1]};
-            struct model3d_point cw, cr;
-            model3d_point_velocity(q, v, body, rwc, &cw);
-            model3d_point_velocity(q, v, rail, rrc, &cr);
-            double rr = c->radius_m > 0 ? c->radius_m : m->radius_ref_m;
-            double omega = V / m->radius_ref_m + w[MODEL3D_PITCH];
-            double vy = cw.ud[1] - cr.ud[1] - V * q[MODEL3D_DOF_PER_BODY * body + MODEL3D_YAW];
-            double vz = cw.ud[2] - cr.ud[2];
-            double slip[2] = {V - omega * rr - sigma * b0 * w[MODEL3D_YAW], tg[0] * vy + tg[1] * vz};
-            double fc[2] = {0, 0}, fb[2] = {0, 0};
-            if (s_creep > 0) {
-                double xi[3] = {slip[0] / V, slip[1] / V,
-                                (sigma * w[MODEL3D_YAW] * ca - omega * sa) / V};
-                creep_force(m, n, xi, fc);
-            }
-            if (s_creep < 1)
-                bristle_force(m, n, slip, zb, fb, rate, &sliding);
-            for (int d = 0; d < 2; d++)
-                ft2[d] = (1 - s_creep) * fb[d] + s_creep * fc[d];
-            double Fw[3] = {ft2[0], ft2[1] * tg[0], ft2[1] * tg[1]};
-            double Fr[3] = {-Fw[0], -Fw[1], -Fw[2]};
-            model3d_add_force(f, body, cw.rr, Fw);
-            model3d_add_force(f, rail, cr.rr, Fr);
-            for (int i = 0; i < 3; i++)
-                tw[i] += Fw[i];
-        } else if (m->creep) {
-            rate[0] = -zb[0] / BRISTLE_OPEN_RELAX_S;
-            rate[1] = -zb[1] / BRISTLE_OPEN_RELAX_S;
-        }
-        if (zdot) {
-            zdot[2 * zone] = rate[0];
-            zdot[2 * zone + 1] = rate[1];
-        }
-        cx += ft2[0];
-        ct += ft2[1];
+        on[zone] = m->creep && n > 0;
+        if (on[zone])
+            point_tangent(m, &k, q, v, c, n, s_creep, &pt[zone]);
         open += !(delta > 0);
         if (gap < min_gap)
             min_gap = gap;
@@ -258,6 +304,28 @@ int model3d_contact_force(const struct model3d *m, const struct model3d_frame *f
             o->angle_rad[zone] = c->angle_rad;
             o->delta_m[zone] = delta;
         }
+    }
+    double fb[MODEL3D_ZONES][2] = {{0, 0}, {0, 0}};
+    if (m->creep && s_creep < 1)
+        bristle_forces(m, pt, on, z, fb, zdot, &sliding);
+    else if (zdot)   /* creep alone: a loaded label's bristles rest, an open one's relax */
+        for (int i = 0; i < 2 * MODEL3D_ZONES; i++)
+            zdot[i] = !m->creep || on[i / 2] ? 0.0 : -z[i] / BRISTLE_OPEN_RELAX_S;
+    for (int zone = 0; zone < MODEL3D_ZONES; zone++) {
+        if (!on[zone])
+            continue;
+        const struct point_tangent *p = &pt[zone];
+        double ft2[2];
+        for (int d = 0; d < 2; d++)
+            ft2[d] = (1 - s_creep) * fb[zone][d] + s_creep * p->fc[d];
+        double Fw[3] = {ft2[0], ft2[1] * p->tg[0], ft2[1] * p->tg[1]};
+        double Fr[3] = {-Fw[0], -Fw[1], -Fw[2]};
+        model3d_add_force(f, body, p->cw.rr, Fw);
+        model3d_add_force(f, rail, p->cr.rr, Fr);
+        for (int i = 0; i < 3; i++)
+            tw[i] += Fw[i];
+        cx += ft2[0];
+        ct += ft2[1];
     }
     double fd[2];
     to_track(&k, fs, fzn, fd);

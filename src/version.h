@@ -22,6 +22,10 @@
  * 27 / (4 Le) times the displacements' tolerance (model3d_fe.c; the 2D model and the
  * rigid and lumped tracks give solver-11's numbers bit for bit); 13: no CVODE restart at
  * roots that chatter (integrator_cvode.c; a run without 8 roots within 1 us gives
- * solver-12's numbers bit for bit, the 2D model's always) */
-#define RQ_SOLVER_VERSION "solver-13"
+ * solver-12's numbers bit for bit, the 2D model's always); 14: the tread's and flange's
+ * bristles share a point's load within 0.05 rad of the flange-zone angle (model2d_contact.c,
+ * model3d_contact.c), and the overlap law mixes the tops of a basin's normal overlap
+ * (contact_roll.c, overlap_contact): runs whose contacts stay away from that angle and from such tops,
+ * and the 3D model at speed (creep), give solver-13's numbers bit for bit */
+#define RQ_SOLVER_VERSION "solver-14"
 #endif

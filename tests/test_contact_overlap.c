@@ -87,6 +87,37 @@ static void scan_passage(const struct contact_table *t, double gap_ref, double d
     }
 }
 
+/* The flange root's plateau: a crh-2d run of a 1.12 Hz sine at 0.32 g put the left wheel
+ * at ds 6.0424 mm, 43 mrad of relative roll (the rail rolled 45 mrad under 117 kN), dz
+ * 2.070 mm, where the normal overlap n(x) is flat to 0.2 um over 1.5 mm of the root, its
+ * two tops 0.4 mm apart (the profiles' waviness). ds swept over 1 um every 1 nm there:
+ * the largest step of the main point's angle between neighbours; every 50 nm the
+ * potential's central differences (1e-10 m) against its slopes, relative, in *pot. */
+static double plateau_step(const struct contact_table *t, double gap_ref, double *at, double *pot)
+{
+    struct contact_geometry g;
+    double a0 = NAN, step = 0, dphi = 4.295315753e-2, dz = 2.070148982921e-3;
+    for (int k = 0; k <= 1000; k++) {
+        double ds = 6.0420e-3 + 1e-9 * k;
+        contact_table_lookup_at(t, ds, dphi, gap_ref, dz, &g);
+        if (k > 0 && fabs(g.angle_rad - a0) > step) {
+            step = fabs(g.angle_rad - a0);
+            *at = ds;
+        }
+        a0 = g.angle_rad;
+        if (k % 50 == 25) {
+            double vs, vz, c, d, e, h = 1e-10;
+            potential(t, gap_ref, ds, dphi, dz, &vs, &vz, &c, &d, &e);
+            double vp = potential(t, gap_ref, ds + h, dphi, dz, &c, &c, &c, &d, &e);
+            double vm = potential(t, gap_ref, ds - h, dphi, dz, &c, &c, &c, &d, &e);
+            double wp = potential(t, gap_ref, ds, dphi, dz + h, &c, &c, &c, &d, &e);
+            double wm = potential(t, gap_ref, ds, dphi, dz - h, &c, &c, &c, &d, &e);
+            *pot = fmax(*pot, hypot((vp - vm) / (2 * h) - vs, (wp - wm) / (2 * h) - vz) / hypot(vs, vz));
+        }
+    }
+    return step;
+}
+
 int main(void)
 {
     struct profile wheel = {0}, rail = {0};
@@ -146,6 +177,12 @@ int main(void)
     ok(worst.pot_err < 1e-3, "overlap law: the forces are the potential's gradient (central "
        "differences of sum delta^5/2, worst %.1e at ds %.4f mm, %+.0f mrad)", worst.pot_err,
        worst.pot_at * 1e3, roll_pot * 1e3);
+    double step_at = 0, pot = 0, step = plateau_step(&overlap, ref, &step_at, &pot);
+    ok(step < 1e-4, "overlap law on the flange root's plateau (43 mrad, dz 2.070 mm): the main "
+       "point's angle moves at most %.1e rad per nm of ds (at ds %.6f mm; the deepest top alone "
+       "jumped 0.043 rad between the tops, 0.4 mm apart)", step, step_at * 1e3);
+    ok(pot < 1e-3, "... and its force is the potential's gradient there, tops mixed (central "
+       "differences, worst %.1e)", pot);
 done:
     contact_table_release(&gap_law);
     contact_table_release(&overlap);
