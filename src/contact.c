@@ -62,6 +62,12 @@ double contact_hertz_force(double delta_m, double G, double *stiffness)
     return r * r * r;
 }
 
+double contact_zone_share(double angle_rad, double zone_rad)
+{
+    double u = (angle_rad - zone_rad) / CONTACT_ZONE_BLEND_RAD;
+    return u <= -1 ? 0.0 : u >= 1 ? 1.0 : 0.5 + u * (0.75 - 0.25 * u * u);
+}
+
 double contact_point_delta(const struct contact_point *c, double gap_ref_m, double dz_m,
                            double *gap, double dd[3])
 {

@@ -307,6 +307,15 @@ int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choi
                          struct contact_pair_choice *out);
 /* N = (delta / G)^{3/2} for delta > 0, else 0; dN/ddelta in *stiffness (may be NULL). */
 double contact_hertz_force(double delta_m, double G, double *stiffness);
+/* The share of a contact point's normal load carried by the flange zone's bristles (the
+ * rest by the tread's): 0 below zone_rad - CONTACT_ZONE_BLEND_RAD, 1 above zone_rad +
+ * CONTACT_ZONE_BLEND_RAD, a C1 smoothstep in the point's angle between, so a contact
+ * passing the flange-zone angle hands its tangential force from one bristle to the other
+ * over the band instead of at once (on the flange root, where a flange contact rests at
+ * about that angle, the jump between the two bristles' forces stopped CVODE's Newton
+ * iteration: models/README.md). */
+#define CONTACT_ZONE_BLEND_RAD 0.05   /* chosen: CONTACT_ZONE_FADE_RAD's band */
+double contact_zone_share(double angle_rad, double zone_rad);
 /* Penetration of a contact point c of the geometry with the wheel dz above its reference
  * (gap_ref the tread's gap0 at ds = 0: no penetration at q = 0): delta = -(gap0 - gap_ref
  * + dz) C(ds, dphi), C the table's C1 cosine; *gap the vertical gap; dd[3] the

@@ -167,9 +167,6 @@ int model2d_contact_init(struct model2d *m, const struct model2d_params *p, cons
  * N -> 0 branch, whose sgn(z) switch would chatter about z = 0 (the slip of an open
  * zone is meaningless). The zone closes again with an unstrained bristle. */
 #define BRISTLE_OPEN_RELAX_S 1e-3
-/* Half-width of the band of contact angles shared by the two bristles (zone_shares;
- * chosen: 0.05 rad, CONTACT_ZONE_FADE_RAD). */
-#define MODEL2D_ZONE_BLEND_RAD 0.05
 
 /* The zone (and bristle) of a contact point: its own kind, flange from the
  * flange-zone angle up, tread below; so two points of one kind (the crown and the
@@ -181,17 +178,11 @@ static int point_zone(const struct model2d *m, const struct contact_point *c)
 }
 
 /* A point's shares of its normal load carried by the tread's and the flange's
- * bristles: its zone's alone beyond MODEL2D_ZONE_BLEND_RAD of the flange-zone angle,
- * a smoothstep between, so a contact passing that angle hands its tangential force
- * from one bristle to the other over the band instead of at once (on the flange root,
- * where the contact rests at about that angle, the jump between the two bristles'
- * forces stopped CVODE's Newton iteration for 0.1 s of a 0.32 g run). */
+ * bristles (contact_zone_share). */
 static void zone_shares(const struct model2d *m, const struct contact_point *c, double share[MODEL2D_ZONES])
 {
-    double u = (c->angle_rad - m->table.flange_zone_rad) / MODEL2D_ZONE_BLEND_RAD;
-    double f = u <= -1 ? 0.0 : u >= 1 ? 1.0 : 0.5 + u * (0.75 - 0.25 * u * u);
-    share[MODEL2D_FLANGE] = f;
-    share[MODEL2D_TREAD] = 1.0 - f;
+    share[MODEL2D_FLANGE] = contact_zone_share(c->angle_rad, m->table.flange_zone_rad);
+    share[MODEL2D_TREAD] = 1.0 - share[MODEL2D_FLANGE];
 }
 
 static int point_exists(const struct contact_point *c)

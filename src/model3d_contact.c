@@ -170,17 +170,11 @@ void model3d_contact_events(const struct model3d *m, double t, int wheel, const 
 }
 
 /* A point's shares of its normal load carried by the tread's bristles (0) and the
- * flange's (1): its label's alone beyond MODEL3D_ZONE_BLEND_RAD of the flange-zone
- * angle, a smoothstep between, so a contact passing that angle (the flange root's,
- * where a flange contact rests) hands its tangential force from one bristle to the
- * other over the band instead of at once (as model2d_contact.c). */
-#define MODEL3D_ZONE_BLEND_RAD 0.05
+ * flange's (1): contact_zone_share. */
 static void zone_shares(const struct model3d *m, const struct contact_point *c, double share[MODEL3D_ZONES])
 {
-    double u = (c->angle_rad - m->table.flange_zone_rad) / MODEL3D_ZONE_BLEND_RAD;
-    double f = u <= -1 ? 0.0 : u >= 1 ? 1.0 : 0.5 + u * (0.75 - 0.25 * u * u);
-    share[1] = f;
-    share[0] = 1.0 - f;
+    share[1] = contact_zone_share(c->angle_rad, m->table.flange_zone_rad);
+    share[0] = 1.0 - share[1];
 }
 
 /* One point's load and tangential kinematics (model3d_contact_force). */
