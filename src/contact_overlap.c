@@ -9,17 +9,15 @@
 #include <math.h>
 
 /* The smooth maximum max(a, b) + q^2 / (4 k), q = max(k - |a - b|, 0): C1, its gradient
- * (1 - w) grad a + w grad b + dS/dk grad k with *w the weight of b, *dk dS/dk. */
-static double smooth_max(double a, double b, double k, double *w, double *dk)
+ * (1 - w) grad a + w grad b with *w the weight of b (k fixed). */
+static double smooth_max(double a, double b, double k, double *w)
 {
     double q = k - fabs(a - b);
-    *dk = 0.0;
     if (!(q > 0)) {
         *w = a >= b ? 0.0 : 1.0;
         return fmax(a, b);
     }
     *w = a >= b ? q / (2 * k) : 1.0 - q / (2 * k);
-    *dk = q * (2 * k - q) / (4 * k * k);
     return fmax(a, b) + q * q / (4 * k);
 }
 
@@ -52,14 +50,14 @@ static double overlap_delta(const struct contact_point *p, double gap_ref_m, dou
 }
 
 void contact_overlap_mix(const struct contact_point *p0, const struct contact_point *p1, double k,
-                         const double dk[3], double dz_m, struct contact_point *out)
+                         double dz_m, struct contact_point *out)
 {
-    double d[2], dd[2][3], dm[3], w, ds_dk;
+    double d[2], dd[2][3], dm[3], w;
     d[0] = overlap_delta(p0, 0.0, dz_m, dd[0]);
     d[1] = overlap_delta(p1, 0.0, dz_m, dd[1]);
-    double S = smooth_max(d[0], d[1], k, &w, &ds_dk);
+    double S = smooth_max(d[0], d[1], k, &w);
     for (int i = 0; i < 3; i++)
-        dm[i] = (1 - w) * dd[0][i] + w * dd[1][i] + ds_dk * dk[i];
+        dm[i] = (1 - w) * dd[0][i] + w * dd[1][i];
     overlap_point(p0, p1, 1 - w, S, dm, 0.0, dz_m, out);
 }
 
@@ -82,7 +80,7 @@ int contact_table_lookup_at(const struct contact_table *t, double ds_m, double d
         d[i] = contact_point_delta(&v->v[i], gap_ref_m, dz_m, &gap, dd[i]);
     /* main: the smooth maximum; second: the smooth minimum d0 + d1 - S less the fade f
      * (a gap in (ds, dphi) alone, so the gradient stays exact) */
-    double ds_dk, S = smooth_max(d[0], d[1], CONTACT_OVERLAP_MERGE_M, &w, &ds_dk), f = v->fade_m;
+    double S = smooth_max(d[0], d[1], CONTACT_OVERLAP_MERGE_M, &w), f = v->fade_m;
     double dm[3], dsec[3];
     for (int k = 0; k < 3; k++) {
         dm[k] = (1 - w) * dd[0][k] + w * dd[1][k];

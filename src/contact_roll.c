@@ -576,36 +576,29 @@ static size_t overlap_point_of(const struct roll_at *a, const struct contact_rol
 }
 
 /* The penetration of point p at dz along the rail's normal (no C slope: contact.h's
- * overlap law) and its gradient in (ds, dz, dphi). */
-static double point_delta(const struct contact_point *p, double dz, double dd[3])
+ * overlap law). */
+static double point_delta(const struct contact_point *p, double dz)
 {
     struct contact_point c = *p;
-    double gap;
+    double gap, dd[3];
     c.dcos_dds = c.dcos_ddphi = 0.0;
     return contact_point_delta(&c, 0.0, dz, &gap, dd);
 }
 
-/* The smooth maximum's width between two tops of penetrations d0, d1 (gradients g0, g1)
- * with the dip at sample jd between them: CONTACT_OVERLAP_MERGE_M psi, psi = h / (h +
- * CONTACT_MERGE_BIRTH_M), h the lower top's height above the dip (n_jd, its gradient
- * -(G_s, 1, A) / sec at the sample): 0 where a top is born beside another, or dies, so
- * the penetration does not step there; its gradient into dk. No dip (two adjacent
- * samples): 0, the deeper alone. */
-static double tops_width(const struct roll_at *a, double dz, double d0, const double *g0, double d1,
-                         const double *g1, size_t jd, double dk[3])
+/* The smooth maximum's width between two tops of penetrations d0, d1 with the dip at
+ * sample jd between them: CONTACT_OVERLAP_MERGE_M psi, psi = h / (h +
+ * CONTACT_MERGE_BIRTH_M), h the lower top's height above the dip: 0 where a top is born
+ * beside another, or dies, so the penetration does not step there. No dip (two adjacent
+ * samples): 0, the deeper alone. The width's own gradient is left out of the force: with
+ * it the force is exactly the potential's, but near a birth the potential's curvature
+ * grows as 1 / k^3 and the rig's runs at the flange blew up (models/README.md). */
+static double tops_width(const struct roll_at *a, double dz, double d0, double d1, size_t jd)
 {
-    struct exact_sample e;
-    dk[0] = dk[1] = dk[2] = 0.0;
-    if (jd == SIZE_MAX || !exact_at(a, jd, 1, &e))
+    double G;
+    if (jd == SIZE_MAX || !exact_gap(a, jd, &G))
         return 0.0;
-    double sec = a->r->sec_rail[jd], h = fmin(d0, d1) + (e.G + dz) / sec, b = CONTACT_MERGE_BIRTH_M;
-    if (!(h > 0))
-        return 0.0;
-    const double *gl = d0 <= d1 ? g0 : g1, gd[3] = {-e.Gs / sec, -1.0 / sec, -e.A / sec};
-    double dpsi = b / ((h + b) * (h + b));
-    for (int i = 0; i < 3; i++)
-        dk[i] = CONTACT_OVERLAP_MERGE_M * dpsi * (gl[i] - gd[i]);
-    return CONTACT_OVERLAP_MERGE_M * h / (h + b);
+    double h = fmin(d0, d1) + (G + dz) / a->r->sec_rail[jd];
+    return h > 0 ? CONTACT_OVERLAP_MERGE_M * h / (h + CONTACT_MERGE_BIRTH_M) : 0.0;
 }
 
 /* The contact point of valley *sp under the overlap law: its basin's largest normal
@@ -613,31 +606,28 @@ static double tops_width(const struct roll_at *a, double dz, double d0, const do
  * order, each pair's width faded by the lower top's height above the dip between them
  * (tops_width): the order along x does not change when the tops exchange ranks, so the
  * point moves between them over micrometres of their difference instead of jumping,
- * the penetration stays continuous where a top is born, and its gradient is exact (the
- * force a potential's, test_contact_overlap.c). */
+ * and the penetration stays continuous where a top is born. */
 static void overlap_contact(const struct roll_at *a, const struct contact_roll_scan *scan, double dz,
                             size_t lo, size_t hi, struct stat_point *sp, struct contact_point *pt)
 {
     struct stat_point top[BASIN_MAX_TOPS];
     size_t dip[BASIN_MAX_TOPS];
-    double sl[3], dk[3], g0[3], g1[3];
+    double sl[3];
     size_t n = overlap_point_of(a, scan, dz, lo, hi, sp, top, dip);
     point_of(a, sp, pt, sl);
     if (n < 2)
         return;
     struct contact_point acc, c;
     point_of(a, &top[0], &acc, sl);
-    double d0 = point_delta(&acc, dz, g0);
+    double d0 = point_delta(&acc, dz);
     for (size_t i = 1; i < n; i++) {
         point_of(a, &top[i], &c, sl);
-        double d1 = point_delta(&c, dz, g1);
+        double d1 = point_delta(&c, dz);
         if (fabs(top[i].x - top[i - 1].x) > 1e-9) {   /* else two samples climbed to one top */
-            double k = tops_width(a, dz, d0, g0, d1, g1, dip[i - 1], dk);
             struct contact_point m = acc;
-            contact_overlap_mix(&m, &c, k, dk, dz, &acc);
+            contact_overlap_mix(&m, &c, tops_width(a, dz, d0, d1, dip[i - 1]), dz, &acc);
         }
         d0 = d1;
-        memcpy(g0, g1, sizeof g0);
     }
     *pt = acc;
 }

@@ -26,6 +26,8 @@
  * bristles share a point's load within 0.05 rad of the flange-zone angle (model2d_contact.c,
  * model3d_contact.c), and the overlap law mixes the tops of a basin's normal overlap
  * (contact_roll.c, overlap_contact): runs whose contacts stay away from that angle and from such tops,
- * and the 3D model at speed (creep), give solver-13's numbers bit for bit */
-#define RQ_SOLVER_VERSION "solver-14"
+ * and the 3D model at speed (creep), give solver-13's numbers bit for bit; 15: the fade of
+ * the tops' mixing width left out of the force (contact_roll.c, tops_width; solver-14's
+ * force with it blew up a rig-2d run at the flange) */
+#define RQ_SOLVER_VERSION "solver-15"
 #endif
