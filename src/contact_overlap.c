@@ -9,7 +9,7 @@
 #include <math.h>
 
 /* The smooth maximum max(a, b) + q^2 / (4 k), q = max(k - |a - b|, 0): C1, its gradient
- * (1 - w) grad a + w grad b with *w the weight of b (k fixed). */
+ * (1 - w) grad a + w grad b with *w the weight of b. */
 static double smooth_max(double a, double b, double k, double *w)
 {
     double q = k - fabs(a - b);
@@ -21,13 +21,13 @@ static double smooth_max(double a, double b, double k, double *w)
     return fmax(a, b) + q * q / (4 * k);
 }
 
-/* Point *out of two points' fields mixed with weight a on p0, carrying penetration
+/* Point *out of the valleys' fields mixed with weight a on v[0], carrying penetration
  * delta and its gradient dd in (ds, dz, dphi) so that contact_point_delta gives them
  * back: its cosine is -dd[1] (the mixed cosine), its gap -delta / C, no C slope. */
-static void overlap_point(const struct contact_point *p0, const struct contact_point *p1, double a,
-                          double delta, const double dd[3], double gap_ref_m, double dz_m,
-                          struct contact_point *out)
+static void overlap_point(const struct contact_valleys *v, double a, double delta, const double dd[3],
+                          double gap_ref_m, double dz_m, struct contact_point *out)
 {
+    const struct contact_point *p0 = &v->v[0], *p1 = &v->v[1];
     double b = 1.0 - a, c = -dd[1];
 #define RQ_MIX(fl) out->fl = a * p0->fl + b * p1->fl;
     RQ_POINT_FIELDS(RQ_MIX)
@@ -37,28 +37,6 @@ static void overlap_point(const struct contact_point *p0, const struct contact_p
     out->dgap0_dds = -dd[0] / c;
     out->dgap0_ddphi = -dd[2] / c;
     out->dcos_dds = out->dcos_ddphi = 0.0;
-}
-
-/* The penetration of point p at dz (gap_ref included) and its gradient along the rail's
- * normal at the point (no C slope: the envelope theorem, contact.h's overlap law). */
-static double overlap_delta(const struct contact_point *p, double gap_ref_m, double dz_m, double dd[3])
-{
-    struct contact_point c = *p;
-    double gap;
-    c.dcos_dds = c.dcos_ddphi = 0.0;
-    return contact_point_delta(&c, gap_ref_m, dz_m, &gap, dd);
-}
-
-void contact_overlap_mix(const struct contact_point *p0, const struct contact_point *p1, double k,
-                         double dz_m, struct contact_point *out)
-{
-    double d[2], dd[2][3], dm[3], w;
-    d[0] = overlap_delta(p0, 0.0, dz_m, dd[0]);
-    d[1] = overlap_delta(p1, 0.0, dz_m, dd[1]);
-    double S = smooth_max(d[0], d[1], k, &w);
-    for (int i = 0; i < 3; i++)
-        dm[i] = (1 - w) * dd[0][i] + w * dd[1][i];
-    overlap_point(p0, p1, 1 - w, S, dm, 0.0, dz_m, out);
 }
 
 int contact_table_lookup_at(const struct contact_table *t, double ds_m, double dphi_rad,
@@ -89,8 +67,8 @@ int contact_table_lookup_at(const struct contact_table *t, double ds_m, double d
     dsec[0] -= v->dfade_dds;
     dsec[2] -= v->dfade_ddphi;
     struct contact_point m, sec;
-    overlap_point(&v->v[0], &v->v[1], 1 - w, S, dm, gap_ref_m, dz_m, &m);
-    overlap_point(&v->v[0], &v->v[1], w, d[0] + d[1] - S - f, dsec, gap_ref_m, dz_m, &sec);
+    overlap_point(v, 1 - w, S, dm, gap_ref_m, dz_m, &m);
+    overlap_point(v, w, d[0] + d[1] - S - f, dsec, gap_ref_m, dz_m, &sec);
     contact_point_set_main(g, &m);
     g->second = sec;
     contact_point_classify(&m, &sec, t->flange_zone_rad, &g->tread, &g->flange);

@@ -1,13 +1,141 @@
-/* contact_roll.c — the contact of a one-row table at any relative roll: the search of
- * the gap profiles at the lookup (contact_roll.h says why and what; their build is
- * contact_roll_build.c's). */
+/* contact_roll.c — the contact of a one-row table at any relative roll: the gap
+ * profiles of the ds nodes and their search at the lookup (contact_roll.h says why and
+ * what). */
 #include "contact_roll.h"
 #include "contact_roll_scan.h"
 #include "contact_table_point.h"
+#include "error.h"
 
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
+
+void contact_roll_release(struct contact_roll *r)
+{
+    if (!r)
+        return;
+    free(r->z_rail);
+    free(r->node);
+    free(r->block);
+    free(r->sec_block);
+    memset(r, 0, sizeof *r);
+}
+
+/* The wheel's height and its first three derivatives at u (central differences of the
+ * slope of profile.c's C1 cubic for the higher two), by a walk along the wheel: the
+ * nodes' u rise along the rail, and each node's start near the last one's. */
+static void wheel_at(struct profile_walk *w, double u, double d[4])
+{
+    const double e = 1e-5;
+    double sm = profile_walk_slope(w, u - e);
+    d[0] = profile_walk_height(w, u, &d[1]);
+    double sp = profile_walk_slope(w, u + e);
+    d[2] = (sp - sm) / (2 * e);
+    d[3] = (sp - 2 * d[1] + sm) / (e * e);
+}
+
+/* The rail abscissae from x_lo to x_hi: CONTACT_ROLL_FINE_M apart where the canted rail
+ * is steeper than CONTACT_ROLL_STEEP (at either end of a coarse step), else
+ * CONTACT_ROLL_STEP_M; into x (when not NULL); returns how many (0 beyond max). */
+static size_t rail_grid(const struct profile *rail_canted, double x_lo, double x_hi, double *x, size_t max)
+{
+    size_t n = 0;
+    double at = x_lo, s0, s1;
+    for (;;) {
+        if (n >= max)
+            return 0;
+        if (x)
+            x[n] = at;
+        n++;
+        if (at >= x_hi)
+            return n;
+        profile_height(rail_canted, at, &s0);
+        profile_height(rail_canted, fmin(at + CONTACT_ROLL_STEP_M, x_hi), &s1);
+        int steep = fabs(s0) > CONTACT_ROLL_STEEP || fabs(s1) > CONTACT_ROLL_STEEP;
+        double next = at + (steep ? CONTACT_ROLL_FINE_M : CONTACT_ROLL_STEP_M);
+        at = next > x_hi - 0.5 * CONTACT_ROLL_FINE_M ? x_hi : next;
+    }
+}
+
+static int roll_build(struct contact_roll *r, const struct profile *wheel,
+                      const struct profile *rail_canted, const struct contact_table *t,
+                      double x_lo_m, double x_hi_m)
+{
+    memset(r, 0, sizeof *r);
+    size_t nx = x_hi_m > x_lo_m ? rail_grid(rail_canted, x_lo_m, x_hi_m, NULL, CONTACT_ROLL_MAX_SAMPLES) : 0;
+    if (nx < 3)
+        return error_run("contact gap profile: the rail window %.1f-%.1f mm needs 3 to %d samples",
+                         x_lo_m * 1e3, x_hi_m * 1e3, CONTACT_ROLL_MAX_SAMPLES);
+    r->z_rail = malloc(4 * nx * sizeof *r->z_rail);
+    r->node = malloc(nx * t->n_ds * sizeof *r->node);
+    if (!r->z_rail || !r->node) {
+        contact_roll_release(r);
+        return error_run("out of memory for the contact gap profiles (%zu x %zu)", t->n_ds, nx);
+    }
+    r->slope_rail = r->z_rail + nx;
+    r->x = r->z_rail + 2 * nx;
+    r->sec_rail = r->z_rail + 3 * nx;
+    rail_grid(rail_canted, x_lo_m, x_hi_m, r->x, nx);
+    r->nx = nx;
+    r->n_ds = t->n_ds;
+    r->offset_m = t->offset_m;
+    r->cant_rad = t->cant_rad;
+    r->radius_m = t->nominal_radius_m;
+    r->ds_min_m = t->ds_min_m;
+    r->ds_step_m = t->ds_step_m;
+    for (size_t j = 0; j < nx; j++) {
+        r->z_rail[j] = profile_height(rail_canted, r->x[j], &r->slope_rail[j]);
+        r->sec_rail[j] = sqrt(1 + r->slope_rail[j] * r->slope_rail[j]);
+    }
+    double u_lo = wheel->s_m[0], u_hi = wheel->s_m[wheel->n - 1];
+    struct profile_walk walk;
+    int rc = profile_walk_start(&walk, wheel);
+    if (rc != RQ_OK) {
+        contact_roll_release(r);
+        return rc;
+    }
+    for (size_t i = 0; i < t->n_ds; i++) {
+        double shift = contact_roll_shift(r, i);
+        for (size_t j = 0; j < nx; j++) {
+            double u = r->x[j] - shift, w[4];
+            struct contact_roll_sample *n = &r->node[i * nx + j];
+            if (u < u_lo || u > u_hi) {
+                *n = (struct contact_roll_sample){.w = NAN};
+                continue;
+            }
+            wheel_at(&walk, u, w);
+            *n = (struct contact_roll_sample){w[0], w[1], w[2], w[3]};
+        }
+    }
+    profile_walk_release(&walk);
+    rc = contact_roll_scan_build(r);
+    if (rc != RQ_OK)
+        contact_roll_release(r);
+    return rc;
+}
+
+int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
+                           const struct profile *rail)
+{
+    if (t->n_dphi != 1 || t->roll)
+        return error_run("contact gap profiles: only for a one-row table, once");
+    struct profile rail_c = {0};
+    struct contact_roll *r = malloc(sizeof *r);
+    int rc = r ? profile_rotated(&rail_c, rail, t->cant_rad)
+               : error_run("out of memory for the contact gap profiles");
+    if (rc == RQ_OK)
+        rc = roll_build(r, wheel, &rail_c, t, rail_c.s_m[0] - CONTACT_RAIL_MARGIN_M,
+                        rail_c.s_m[rail_c.n - 1] + CONTACT_RAIL_MARGIN_M);
+    profile_release(&rail_c);
+    if (rc != RQ_OK) {
+        free(r);
+        return rc;
+    }
+    r->valley_law = CONTACT_VALLEY_GAP;   /* the models set their params file's */
+    t->roll = r;
+    return RQ_OK;
+}
 
 /* ---- the lookup ------------------------------------------------------------------- */
 
@@ -439,42 +567,29 @@ static void overlap_refine(const struct roll_at *a, double dz, struct stat_point
     sp->interior = 1;
 }
 
-/* The samples a basin's walk visited, in x order, with their normal overlaps (NAN: a
- * block passed over between two). */
-struct basin_seq {
-    size_t n, j[CONTACT_ROLL_MAX_SAMPLES + CONTACT_ROLL_MAX_BLOCKS + 2];
-    double v[CONTACT_ROLL_MAX_SAMPLES + CONTACT_ROLL_MAX_BLOCKS + 2];
-};
-
 /* The sample of the largest normal overlap n_j = -(G_j + dz) C_j in the basin of the valley
  * at sample j0: outward from j0 while the wheel overlaps the rail (G_j + dz < 0), never
  * beyond samples lo and hi (the ridge to the other valley, or the ends). n's maximum
  * over the basin is continuous where the valleys of G are born or die; theirs is not.
  * A block of the scan over which G rises strictly the way the walk goes
  * (contact_roll_scan_rises) is passed over to its far end when even its largest cosine
- * times the overlap at its near end, j's, is below the best less the merge width of
- * basin_tops: none of its samples can be better, or a top, and if the overlap ends
- * inside, it has ended at the far end too (the bound holds for the computed values:
- * the scan's trend keeps G's rise beyond its rounding, and rounding is monotone). So
- * the sample found is the full walk's bit for bit (test_contact_roll.c compares the
- * lookups with the full scan's). The samples visited go into *seq in x order. */
+ * times the overlap at its near end, j's, is below the best: none of its samples can be
+ * better, and if the overlap ends inside, it has ended at the far end too (the bound
+ * holds for the computed values: the scan's trend keeps G's rise beyond its rounding,
+ * and rounding is monotone). So the sample found is the full walk's bit for bit
+ * (test_contact_roll.c compares the lookups with the full scan's). */
 static size_t basin_best(const struct roll_at *a, const struct contact_roll_scan *scan, size_t j0, size_t lo,
-                         size_t hi, double dz, struct basin_seq *seq)
+                         size_t hi, double dz)
 {
     const struct contact_roll *r = a->r;
-    size_t best = j0, down = 0;
+    size_t best = j0;
     double nbest = -INFINITY;
-    seq->n = 0;
-    for (int dir = -1; dir <= 1; dir += 2) {
+    for (int dir = -1; dir <= 1; dir += 2)
         for (size_t j = j0;;) {
             double G, sec_min;
             if (!exact_gap(a, j, &G) || (j != j0 && !(G + dz < 0)))
                 break;
-            double n = -(G + dz) / r->sec_rail[j], cut = nbest - CONTACT_OVERLAP_MERGE_M;
-            if (dir < 0 || j != j0) {
-                seq->j[seq->n] = j;
-                seq->v[seq->n++] = n;
-            }
+            double n = -(G + dz) / r->sec_rail[j];
             if (n > nbest) {
                 nbest = n;
                 best = j;
@@ -482,154 +597,30 @@ static size_t basin_best(const struct roll_at *a, const struct contact_roll_scan
             if ((dir < 0 && j <= lo) || (dir > 0 && j >= hi))
                 break;
             size_t to = contact_roll_scan_rises(scan, j, dir, &sec_min);
-            if (to != j && cut > 0 && -(G + dz) / sec_min < cut * (1 - 1e-12)) {
+            if (to != j && nbest > 0 && -(G + dz) / sec_min < nbest * (1 - 1e-12)) {
                 if ((dir < 0 && to < lo) || (dir > 0 && to > hi))
                     break;   /* the walk would have ended inside, at lo or hi */
                 j = to;
-                seq->j[seq->n] = SIZE_MAX;
-                seq->v[seq->n++] = NAN;
                 continue;
             }
             j += (size_t)dir;
         }
-        if (dir < 0)
-            down = seq->n;
-    }
-    for (size_t i = 0; i < down / 2; i++) {   /* the walk down in x order */
-        size_t jt = seq->j[i];
-        double vt = seq->v[i];
-        seq->j[i] = seq->j[down - 1 - i];
-        seq->v[i] = seq->v[down - 1 - i];
-        seq->j[down - 1 - i] = jt;
-        seq->v[down - 1 - i] = vt;
-    }
     return best;
 }
 
-/* Most tops of one basin mixed (basin_tops; chosen: more than the flange root's
- * plateau has shown, three). */
-#define BASIN_MAX_TOPS 6
-
-/* The tops of the basin's n within CONTACT_OVERLAP_MERGE_M of its best sample: every
- * local maximum of the visited samples' n (a block passed over is lower), in x order,
- * at most BASIN_MAX_TOPS of them (the best always), into j[], and in dip[i] the lowest
- * visited sample between tops i and i + 1 (SIZE_MAX: none, the two adjacent); returns
- * how many (1: the best alone). On a conformal patch n is flat over millimetres and the
- * profiles' um waviness gives it several tops whose order a nanometre of motion swaps:
- * the deepest alone jumps between them (0.4 mm and 2.5 degrees on the flange root: the
- * normal force turning, and changing zone, between two Newton iterations). */
-static size_t basin_tops(const struct basin_seq *seq, size_t best, size_t *j, size_t *dip)
-{
-    double nb = -INFINITY, low = INFINITY;
-    size_t n = 0, jl = SIZE_MAX;
-    for (size_t i = 0; i < seq->n; i++)
-        if (seq->j[i] == best)
-            nb = seq->v[i];
-    for (size_t i = 0; i < seq->n; i++) {
-        double v = seq->v[i], prev = i > 0 ? seq->v[i - 1] : -INFINITY;
-        double next = i + 1 < seq->n ? seq->v[i + 1] : -INFINITY;
-        int top = seq->j[i] == best || (!isnan(v) && v > nb - CONTACT_OVERLAP_MERGE_M &&
-                                        (isnan(prev) || v > prev) && (isnan(next) || v >= next));
-        if (top && (n < BASIN_MAX_TOPS || seq->j[i] == best)) {
-            if (n == BASIN_MAX_TOPS)
-                n--;   /* too many: the best takes the last place */
-            if (n > 0)
-                dip[n - 1] = jl;
-            j[n++] = seq->j[i];
-            low = INFINITY;
-            jl = SIZE_MAX;
-        } else if (!top && !isnan(v) && v < low) {
-            low = v;
-            jl = seq->j[i];
-        }
-    }
-    return n ? n : 1;
-}
-
-/* Valley *sp moved to the maximum of n in its basin (basin_best, overlap_refine); the
- * basin's tops (basin_tops) refined into top[] in x order, the dips' samples between
- * them in dip[]; returns how many (0: no valley). */
-static size_t overlap_point_of(const struct roll_at *a, const struct contact_roll_scan *scan, double dz, size_t lo,
-                               size_t hi, struct stat_point *sp, struct stat_point *top, size_t *dip)
+/* Valley *sp moved to the maximum of n in its basin (basin_best, overlap_refine). */
+static void overlap_point_of(const struct roll_at *a, const struct contact_roll_scan *scan, double dz, size_t lo,
+                             size_t hi, struct stat_point *sp)
 {
     const struct contact_roll *r = a->r;
-    struct basin_seq seq;
-    size_t j[BASIN_MAX_TOPS];
     if (!sp->interior)
-        return 0;
-    size_t j0 = sp->t < 0.5 ? sp->j : sp->j + 1, best = basin_best(a, scan, j0, lo, hi, dz, &seq);
-    size_t n = basin_tops(&seq, best, j, dip);
+        return;
+    size_t j0 = sp->t < 0.5 ? sp->j : sp->j + 1, best = basin_best(a, scan, j0, lo, hi, dz);
     if (best != j0) {
         sp->j = best + 1 < r->nx ? best : best - 1;
         sp->t = best + 1 < r->nx ? 0.0 : 1.0;
     }
     overlap_refine(a, dz, sp);
-    for (size_t i = 0; i < n; i++) {
-        top[i] = *sp;
-        if (j[i] == best)
-            continue;
-        top[i].j = j[i] + 1 < r->nx ? j[i] : j[i] - 1;
-        top[i].t = j[i] + 1 < r->nx ? 0.0 : 1.0;
-        overlap_refine(a, dz, &top[i]);
-    }
-    return n;
-}
-
-/* The penetration of point p at dz along the rail's normal (no C slope: contact.h's
- * overlap law). */
-static double point_delta(const struct contact_point *p, double dz)
-{
-    struct contact_point c = *p;
-    double gap, dd[3];
-    c.dcos_dds = c.dcos_ddphi = 0.0;
-    return contact_point_delta(&c, 0.0, dz, &gap, dd);
-}
-
-/* The smooth maximum's width between two tops of penetrations d0, d1 with the dip at
- * sample jd between them: CONTACT_OVERLAP_MERGE_M psi, psi = h / (h +
- * CONTACT_MERGE_BIRTH_M), h the lower top's height above the dip: 0 where a top is born
- * beside another, or dies, so the penetration does not step there. No dip (two adjacent
- * samples): 0, the deeper alone. The width's own gradient is left out of the force: with
- * it the force is exactly the potential's, but near a birth the potential's curvature
- * grows as 1 / k^3 and the rig's runs at the flange blew up (models/README.md). */
-static double tops_width(const struct roll_at *a, double dz, double d0, double d1, size_t jd)
-{
-    double G;
-    if (jd == SIZE_MAX || !exact_gap(a, jd, &G))
-        return 0.0;
-    double h = fmin(d0, d1) + (G + dz) / a->r->sec_rail[jd];
-    return h > 0 ? CONTACT_OVERLAP_MERGE_M * h / (h + CONTACT_MERGE_BIRTH_M) : 0.0;
-}
-
-/* The contact point of valley *sp under the overlap law: its basin's largest normal
- * overlap, or with several tops their smooth maxima (contact_overlap_mix) folded in x
- * order, each pair's width faded by the lower top's height above the dip between them
- * (tops_width): the order along x does not change when the tops exchange ranks, so the
- * point moves between them over micrometres of their difference instead of jumping,
- * and the penetration stays continuous where a top is born. */
-static void overlap_contact(const struct roll_at *a, const struct contact_roll_scan *scan, double dz,
-                            size_t lo, size_t hi, struct stat_point *sp, struct contact_point *pt)
-{
-    struct stat_point top[BASIN_MAX_TOPS];
-    size_t dip[BASIN_MAX_TOPS];
-    double sl[3];
-    size_t n = overlap_point_of(a, scan, dz, lo, hi, sp, top, dip);
-    point_of(a, sp, pt, sl);
-    if (n < 2)
-        return;
-    struct contact_point acc, c;
-    point_of(a, &top[0], &acc, sl);
-    double d0 = point_delta(&acc, dz);
-    for (size_t i = 1; i < n; i++) {
-        point_of(a, &top[i], &c, sl);
-        double d1 = point_delta(&c, dz);
-        if (fabs(top[i].x - top[i - 1].x) > 1e-9) {   /* else two samples climbed to one top */
-            struct contact_point m = acc;
-            contact_overlap_mix(&m, &c, tops_width(a, dz, d0, d1, dip[i - 1]), dz, &acc);
-        }
-        d0 = d1;
-    }
-    *pt = acc;
 }
 
 /* The main point: the lowest exact minimum of the valleys; the second: the lowest other
@@ -721,13 +712,16 @@ static int roll_lookup(const struct contact_roll *r, double flange_zone_rad, dou
                 choose(&lo, &hi, sl1, sl2, &ridge, flange_zone_rad, &m, &sec);
                 two = 1;
                 if (refine) {   /* the valleys for contact_table_lookup_at */
+                    double sl[3];
                     int left = p1.j < p2.j;
                     g->valleys = (struct contact_valleys){
                         .two = 1, .fade_m = sec.gap0_m - hi.gap0_m,
                         .dfade_dds = sec.dgap0_dds - hi.dgap0_dds,
                         .dfade_ddphi = sec.dgap0_ddphi - hi.dgap0_ddphi};
-                    overlap_contact(&a, &scan, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1, &g->valleys.v[0]);
-                    overlap_contact(&a, &scan, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2, &g->valleys.v[1]);
+                    overlap_point_of(&a, &scan, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1);
+                    overlap_point_of(&a, &scan, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2);
+                    point_of(&a, &p1, &g->valleys.v[0], sl);
+                    point_of(&a, &p2, &g->valleys.v[1], sl);
                 }
             }
         }
@@ -736,8 +730,11 @@ static int roll_lookup(const struct contact_roll *r, double flange_zone_rad, dou
     }
     if (!two)
         contact_point_none(&sec);
-    if (found && !two && refine)
-        overlap_contact(&a, &scan, dz, 0, r->nx - 1, &p1, &m);
+    if (found && !two && refine) {
+        double sl[3];
+        overlap_point_of(&a, &scan, dz, 0, r->nx - 1, &p1);
+        point_of(&a, &p1, &m, sl);
+    }
     /* every field of *g set (the nodes are the tables' only) */
     g->node_main = (struct contact_node){0};
     g->node_second = (struct contact_node){0};

@@ -136,11 +136,5 @@ void contact_roll_release(struct contact_roll *r);
  * contact_overlap.c mixes); NAN: the plain lookup. */
 int contact_roll_lookup(const struct contact_roll *r, double flange_zone_rad, double ds_m,
                         double dphi_rad, double dz_m, struct contact_geometry *g);
-/* The overlap law's smooth maximum (width k, m) of the penetrations of p0 and p1 at dz_m
- * (the wheel's dz less gap_ref) as one point: the fields mixed by its weights, the
- * penetration and its gradient (at fixed k) the smooth maximum's, no C slope
- * (contact_overlap.c). */
-void contact_overlap_mix(const struct contact_point *p0, const struct contact_point *p1, double k,
-                         double dz_m, struct contact_point *out);
 
 #endif

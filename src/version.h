@@ -22,12 +22,12 @@
  * 27 / (4 Le) times the displacements' tolerance (model3d_fe.c; the 2D model and the
  * rigid and lumped tracks give solver-11's numbers bit for bit); 13: no CVODE restart at
  * roots that chatter (integrator_cvode.c; a run without 8 roots within 1 us gives
- * solver-12's numbers bit for bit, the 2D model's always); 14: the tread's and flange's
- * bristles share a point's load within 0.05 rad of the flange-zone angle (model2d_contact.c,
- * model3d_contact.c), and the overlap law mixes the tops of a basin's normal overlap
- * (contact_roll.c, overlap_contact): runs whose contacts stay away from that angle and from such tops,
- * and the 3D model at speed (creep), give solver-13's numbers bit for bit; 15: the fade of
- * the tops' mixing width left out of the force (contact_roll.c, tops_width; solver-14's
- * force with it blew up a rig-2d run at the flange) */
-#define RQ_SOLVER_VERSION "solver-15"
+ * solver-12's numbers bit for bit, the 2D model's always); 14, 15: the tread's and flange's
+ * bristles share a point's load within 0.05 rad of the flange-zone angle
+ * (contact_zone_share), and the overlap law mixed the tops of a basin's normal overlap
+ * (14: the width's fade in the force, 15: without it); 16: the shares alone (the mixing
+ * withdrawn: 14 blew up a rig-2d run at the flange, 15 pumped energy into others): runs
+ * whose contacts stay away from that angle, and the 3D model at speed (creep), give
+ * solver-13's numbers bit for bit */
+#define RQ_SOLVER_VERSION "solver-16"
 #endif

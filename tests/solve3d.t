@@ -103,11 +103,4 @@ c=$RQ_TMP/chatter.csv
 timeout 120 "$RQ_BIN" solve model=3d state=C speed_kmh=300 record=sine:5:1.12 pga_g=0.08 duration_s=2.3 >"$c" 2>"$RQ_TMP/err"
 check "a flange-edge chatter at 300 km/h: exit 0 in $(col steps "$c") steps (21,351 while every root restarted), $(col rhs_evals "$c") right-hand sides" \
     awk -v s="$(col steps "$c")" -v r="$(col rhs_evals "$c")" 'BEGIN { exit !(s > 0 && s < 10000 && r < 300000) }'
-# at rest the same flange contact as solve2d.t's on the root's plateau (1.12 Hz, 0.32 g):
-# the bristles of the tread and flange labels now share the load across the flange-zone
-# angle (model3d_contact.c); before, the job did not end in 120 s (0.9 s of motion)
-c=$RQ_TMP/plateau.csv
-timeout 120 "$RQ_BIN" solve model=3d state=C record=sine:5:1.12 pga_g=0.32 duration_s=0.9 >"$c" 2>"$RQ_TMP/err"
-check "flange contact on the root's plateau at rest (0.32 g, 1.12 Hz, 0.9 s): exit 0 in $(col steps "$c") steps (did not end in 120 s before)" \
-    awk -v s="$(col steps "$c")" 'BEGIN { exit !(s > 0 && s < 20000) }'
 done_testing

@@ -87,37 +87,6 @@ static void scan_passage(const struct contact_table *t, double gap_ref, double d
     }
 }
 
-/* The flange root's plateau: a crh-2d run of a 1.12 Hz sine at 0.32 g put the left wheel
- * at ds 6.0424 mm, 43 mrad of relative roll (the rail rolled 45 mrad under 117 kN), dz
- * 2.070 mm, where the normal overlap n(x) is flat to 0.2 um over 1.5 mm of the root, its
- * two tops 0.4 mm apart (the profiles' waviness). ds swept over 1 um every 1 nm there:
- * the largest step of the main point's angle between neighbours; every 50 nm the
- * potential's central differences (1e-10 m) against its slopes, relative, in *pot. */
-static double plateau_step(const struct contact_table *t, double gap_ref, double *at, double *pot)
-{
-    struct contact_geometry g;
-    double a0 = NAN, step = 0, dphi = 4.295315753e-2, dz = 2.070148982921e-3;
-    for (int k = 0; k <= 1000; k++) {
-        double ds = 6.0420e-3 + 1e-9 * k;
-        contact_table_lookup_at(t, ds, dphi, gap_ref, dz, &g);
-        if (k > 0 && fabs(g.angle_rad - a0) > step) {
-            step = fabs(g.angle_rad - a0);
-            *at = ds;
-        }
-        a0 = g.angle_rad;
-        if (k % 50 == 25) {
-            double vs, vz, c, d, e, h = 1e-10;
-            potential(t, gap_ref, ds, dphi, dz, &vs, &vz, &c, &d, &e);
-            double vp = potential(t, gap_ref, ds + h, dphi, dz, &c, &c, &c, &d, &e);
-            double vm = potential(t, gap_ref, ds - h, dphi, dz, &c, &c, &c, &d, &e);
-            double wp = potential(t, gap_ref, ds, dphi, dz + h, &c, &c, &c, &d, &e);
-            double wm = potential(t, gap_ref, ds, dphi, dz - h, &c, &c, &c, &d, &e);
-            *pot = fmax(*pot, hypot((vp - vm) / (2 * h) - vs, (wp - wm) / (2 * h) - vz) / hypot(vs, vz));
-        }
-    }
-    return step;
-}
-
 int main(void)
 {
     struct profile wheel = {0}, rail = {0};
@@ -174,18 +143,9 @@ int main(void)
     ok(worst.step_max < 2e-6, "overlap law: the penetrations continuous through the passage "
        "(largest step beyond their slope %.3f um, at ds %.4f mm, %+.0f mrad; the smooth "
        "maximum's quarter width is 1 um)", worst.step_max * 1e6, worst.step_at * 1e3, roll_step * 1e3);
-    /* 5.2e-9 with the tops' mixing width's gradient in the force; it fades without its own
-     * gradient in the force (contact_roll.c, tops_width): 1.3e-2 where it fades */
-    ok(worst.pot_err < 5e-2, "overlap law: the forces are the potential's gradient to the fade "
-       "of the tops' mixing width (central differences of sum delta^5/2, worst %.1e at ds "
-       "%.4f mm, %+.0f mrad)", worst.pot_err, worst.pot_at * 1e3, roll_pot * 1e3);
-    double step_at = 0, pot = 0, step = plateau_step(&overlap, ref, &step_at, &pot);
-    ok(step < 1e-4, "overlap law on the flange root's plateau (43 mrad, dz 2.070 mm): the main "
-       "point's angle moves at most %.1e rad per nm of ds (at ds %.6f mm; the deepest top alone "
-       "jumped 0.043 rad between the tops, 0.4 mm apart)", step, step_at * 1e3);
-    ok(pot < 5e-2, "... and its force is near the potential's gradient there, tops mixed (central "
-       "differences, worst %.1e: the fade of the mixing's width is left out of the force, "
-       "contact_roll.c, tops_width)", pot);
+    ok(worst.pot_err < 1e-3, "overlap law: the forces are the potential's gradient (central "
+       "differences of sum delta^5/2, worst %.1e at ds %.4f mm, %+.0f mrad)", worst.pot_err,
+       worst.pot_at * 1e3, roll_pot * 1e3);
 done:
     contact_table_release(&gap_law);
     contact_table_release(&overlap);
