@@ -778,6 +778,38 @@ done:
     profile_release(&rail);
 }
 
+/* contact_zone_share: the flange bristles' share of a point's load, 0 and 1 outside the
+ * band about the flange-zone angle (the bits of the one-zone law there), C1 across it:
+ * without the band the share jumped from 0 to 1 at the angle, the jump that held a
+ * crh-2d flange contact at steps of 1e-8 s (models/README.md). */
+static void test_zone_share(void)
+{
+    const double z = 45.0 * M_PI / 180.0, b = CONTACT_ZONE_BLEND_RAD, h = 1e-7;
+    int outside = contact_zone_share(z - b, z) == 0.0 && contact_zone_share(z - 0.3, z) == 0.0 &&
+                  contact_zone_share(z + b, z) == 1.0 && contact_zone_share(z + 0.3, z) == 1.0;
+    ok(outside, "zone share: 0 below the band and 1 above it, exactly");
+    double worst_sym = 0, worst_step = 0, prev = 0, slope_edge = 0;
+    int monotone = 1;
+    for (int i = 0; i <= 1000; i++) {
+        double a = z - 1.2 * b + 2.4 * b * i / 1000.0, s = contact_zone_share(a, z);
+        worst_sym = fmax(worst_sym, fabs(s + contact_zone_share(2 * z - a, z) - 1.0));
+        if (i > 0) {
+            monotone &= s >= prev;
+            worst_step = fmax(worst_step, s - prev);
+        }
+        prev = s;
+    }
+    for (int e = -1; e <= 1; e += 2)   /* the slope at the band's edges, from inside */
+        slope_edge = fmax(slope_edge, fabs(contact_zone_share(z + e * (b - h), z) -
+                                           contact_zone_share(z + e * b, z)) / h);
+    ok(monotone && worst_sym < 1e-15 && fabs(contact_zone_share(z, z) - 0.5) < 1e-15,
+       "zone share: rises monotonically through the band, 0.5 at the angle, s(z + u) + s(z - u) = 1 "
+       "(worst %.1e)", worst_sym);
+    ok(worst_step < 0.01 && slope_edge < 1e-4,
+       "zone share: continuous (largest step %.4f over 1/1000 of 2.4 bands, 1.5 x 2.4 / 1000 for the "
+       "smoothstep) and C1 at the band's edges (slope %.1e /rad, 15 /rad at the angle)", worst_step, slope_edge);
+}
+
 int main(void)
 {
     test_hertz();
@@ -786,5 +818,6 @@ int main(void)
     test_s1002();
     test_roll_table();
     test_roll_search();
+    test_zone_share();
     return tap_done();
 }
