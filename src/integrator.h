@@ -29,6 +29,8 @@ struct integrator_system {
     int n, n_q;
     /* 0 ok, > 0 recoverable (CVODE retries with a smaller step), < 0 fatal */
     int (*rhs)(double t, const double *y, double *ydot, void *user);
+    /* event functions, for reinit_at_roots (a root CVODE only returns at changes no
+     * step: without restarts they are cost alone); 0: none */
     int n_roots;
     int (*roots)(double t, const double *y, double *g, void *user);
     /* df/dy sparsity in CSC, diagonal included: col_ptr[n + 1], row_idx[nnz] */

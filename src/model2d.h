@@ -187,7 +187,8 @@ int model2d_observe(const struct model2d *m, const double *y, struct model2d_obs
 /* The pose of displacements q and velocities v: the rolls' cos and sin. */
 void model2d_pose_init(struct model2d_pose *p, const struct model2d *m, const double *q,
                        const double *v);
-/* Event functions for root-finding: g[2 w + zone] = penetration of wheel w's tread /
+/* The contact and stop event functions (the 2D run finds no roots of them: it never
+ * restarts at an event; the observation is checked against them): g[2 w + zone] = penetration of wheel w's tread /
  * flange zone (m; 0 at lift-off, touch-down and flange contact), g[4] = bump-stop
  * travel beyond the clearance (m; 0 at impact and release; -1 without a stop). */
 #define MODEL2D_EVENTS 5

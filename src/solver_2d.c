@@ -68,13 +68,6 @@ static int rhs2d(double t, const double *y, double *ydot, void *user)
     return 0;
 }
 
-static int roots2d(double t, const double *y, double *g, void *user)
-{
-    (void)t;
-    model2d_events(user, y, g);
-    return 0;
-}
-
 static void history_header(const struct model2d *m, FILE *fp)
 {
     char name[64];
@@ -319,8 +312,11 @@ static int integrate(struct run2d *r, const struct keys2d *k, double t_end, doub
     int exact = m->table.roll && !k->tolerances_given;
     model2d_pattern(m, col_ptr, row_idx, &nnz);
     model2d_scales(m, exact ? EXACT_ROLL_ATOL_M : k->atol, atol, typical);
+    /* no root functions: the 2D run never restarts at a contact event, and a root CVODE
+     * only returns at changes no step (the rows were byte for byte the same without
+     * them, at 15-30 % less CPU: the roots' contact lookups) */
     struct integrator_system sys = {
-        .n = m->ny, .n_q = m->nq, .rhs = rhs2d, .n_roots = MODEL2D_EVENTS, .roots = roots2d,
+        .n = m->ny, .n_q = m->nq, .rhs = rhs2d,
         .col_ptr = col_ptr, .row_idx = row_idx, .nnz = nnz, .atol = atol, .typical = typical,
         .user = m,
     };
