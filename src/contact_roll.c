@@ -81,6 +81,8 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
     r->n_ds = t->n_ds;
     r->offset_m = t->offset_m;
     r->cant_rad = t->cant_rad;
+    r->cos_cant = cos(t->cant_rad);
+    r->sin_cant = sin(t->cant_rad);
     r->radius_m = t->nominal_radius_m;
     r->ds_min_m = t->ds_min_m;
     r->ds_step_m = t->ds_step_m;
@@ -163,7 +165,7 @@ struct roll_at {
     const struct contact_roll_sample *n0, *n1;
     double shift0, shift1;
     size_t i;
-    double ds, dphi, on_ds, fu, b[4], db[4], bh[4], dbh[4];
+    double ds, dphi, cos_dphi, sin_dphi, on_ds, fu, b[4], db[4], bh[4], dbh[4];
     struct roll_memo *memo;
 };
 
@@ -374,7 +376,7 @@ static void point_of(const struct roll_at *a, const struct stat_point *sp, struc
     slope[0] = s;
     slope[1] = s_x * dx_ds;
     slope[2] = s_x * dx_dp;
-    double cc = cos(r->cant_rad), sn = sin(r->cant_rad);
+    double cc = r->cos_cant, sn = r->sin_cant;
     *pt = (struct contact_point){
         .gap0_m = sp->G,
         .dgap0_dds = sp->Gs,
@@ -391,7 +393,7 @@ static void point_of(const struct roll_at *a, const struct stat_point *sp, struc
     };
     /* the turned wheel's point (uw, zw) back in the wheel's frame: its rolling radius */
     double uw = sp->x - r->offset_m - a->ds, zw = sp->G + zr;
-    pt->radius_m = r->radius_m - (-sin(a->dphi) * uw + cos(a->dphi) * zw);
+    pt->radius_m = r->radius_m - (-a->sin_dphi * uw + a->cos_dphi * zw);
 }
 
 /* The main point (the closer) and the second (the farther, faded by its ridge and the
@@ -405,11 +407,11 @@ static void point_of(const struct roll_at *a, const struct stat_point *sp, struc
  * CONTACT_RIDGE_M)^2, h the ridge's height above the second point, is 0 when a valley
  * is born or dies (h = 0, so the main point does not jump) and once the ridge is high
  * (two separate contacts). */
-static void choose(const struct contact_point *lo, const struct contact_point *hi, const double sl_lo[3],
-                   const double sl_hi[3], const struct stat_point *ridge, double zone_rad,
-                   struct contact_point *m, struct contact_point *sec)
+/* The second point: hi faded by its ridge's height above it and by its angle's distance
+ * from the flange zone's (choose's first part, all the overlap law's lookup needs). */
+static void second_of(const struct contact_point *hi, const struct stat_point *ridge, double zone_rad,
+                      struct contact_point *sec)
 {
-    *m = *lo;
     *sec = *hi;
     double h = ridge->G - hi->gap0_m, dh[2] = {ridge->Gs - hi->dgap0_dds, ridge->Gp - hi->dgap0_ddphi};
     double df_r, df_z, da = hi->angle_rad - zone_rad;
@@ -417,6 +419,15 @@ static void choose(const struct contact_point *lo, const struct contact_point *h
                    contact_fade(fabs(da), CONTACT_ZONE_FADE_RAD, CONTACT_ZONE_FADE_M, &df_z);
     sec->dgap0_dds += df_r * dh[0] + df_z * (da < 0 ? -1.0 : 1.0) * hi->dangle_dds;
     sec->dgap0_ddphi += df_r * dh[1];
+}
+
+static void choose(const struct contact_point *lo, const struct contact_point *hi, const double sl_lo[3],
+                   const double sl_hi[3], const struct stat_point *ridge, double zone_rad,
+                   struct contact_point *m, struct contact_point *sec)
+{
+    *m = *lo;
+    second_of(hi, ridge, zone_rad, sec);
+    double h = ridge->G - hi->gap0_m, dh[2] = {ridge->Gs - hi->dgap0_dds, ridge->Gp - hi->dgap0_ddphi};
     double rr = h / CONTACT_RIDGE_M, b = CONTACT_MERGE_BIRTH_M;
     if (!(h > 0) || !(rr < 1))
         return;
@@ -596,7 +607,8 @@ static size_t basin_best(const struct roll_at *a, const struct contact_roll_scan
             }
             if ((dir < 0 && j <= lo) || (dir > 0 && j >= hi))
                 break;
-            size_t to = contact_roll_scan_rises(scan, j, dir, &sec_min);
+            /* (only a block's first sample can begin one: no call for the others) */
+            size_t to = j % CONTACT_ROLL_BLOCK ? j : contact_roll_scan_rises(scan, j, dir, &sec_min);
             if (to != j && nbest > 0 && -(G + dz) / sec_min < nbest * (1 - 1e-12)) {
                 if ((dir < 0 && to < lo) || (dir > 0 && to > hi))
                     break;   /* the walk would have ended inside, at lo or hi */
@@ -663,6 +675,8 @@ static void roll_at_start(struct roll_at *a, const struct contact_roll *r, doubl
     double fu;
     a->r = r;
     a->dphi = isfinite(dphi_rad) ? dphi_rad : 0.0;
+    a->cos_dphi = cos(a->dphi);
+    a->sin_dphi = sin(a->dphi);
     a->i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, cds);
     a->ds = r->ds_min_m + ((double)a->i + fu) * r->ds_step_m;
     a->n0 = &r->node[a->i * r->nx];
@@ -698,38 +712,38 @@ static int roll_lookup(const struct contact_roll *r, double flange_zone_rad, dou
     g->valleys = (struct contact_valleys){0};
     int found = exact_valleys(&a, &scan, &p1, &p2, &jr), two = 0;
     int refine = r->valley_law == CONTACT_VALLEY_OVERLAP && isfinite(dz);
-    if (found) {
-        double sl1[3], sl2[3];
+    double sl1[3], sl2[3];
+    contact_point_none(&m);
+    contact_point_none(&sec);
+    if (found && !refine)
         point_of(&a, &p1, &m, sl1);
-        if (found == 2) {
-            local_extremum(&a, jr, -1, &ridge);
-            /* two valleys with a ridge between them */
-            if (ridge.G > fmax(p1.G, p2.G)) {
-                struct contact_point c2, lo, hi;
-                point_of(&a, &p2, &c2, sl2);
-                lo = m;
-                hi = c2;
+    if (found == 2) {
+        local_extremum(&a, jr, -1, &ridge);
+        /* two valleys with a ridge between them */
+        if (ridge.G > fmax(p1.G, p2.G)) {
+            struct contact_point hi, lo = m;
+            point_of(&a, &p2, &hi, sl2);
+            two = 1;
+            if (!refine) {
                 choose(&lo, &hi, sl1, sl2, &ridge, flange_zone_rad, &m, &sec);
-                two = 1;
-                if (refine) {   /* the valleys for contact_table_lookup_at */
-                    double sl[3];
-                    int left = p1.j < p2.j;
-                    g->valleys = (struct contact_valleys){
-                        .two = 1, .fade_m = sec.gap0_m - hi.gap0_m,
-                        .dfade_dds = sec.dgap0_dds - hi.dgap0_dds,
-                        .dfade_ddphi = sec.dgap0_ddphi - hi.dgap0_ddphi};
-                    overlap_point_of(&a, &scan, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1);
-                    overlap_point_of(&a, &scan, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2);
-                    point_of(&a, &p1, &g->valleys.v[0], sl);
-                    point_of(&a, &p2, &g->valleys.v[1], sl);
-                }
+            } else {
+                /* the valleys, which contact_table_lookup_at mixes into the main and the
+                 * second point (so m and sec stay none here: that work would be lost) */
+                double sl[3];
+                int left = p1.j < p2.j;
+                second_of(&hi, &ridge, flange_zone_rad, &sec);
+                g->valleys = (struct contact_valleys){
+                    .two = 1, .fade_m = sec.gap0_m - hi.gap0_m,
+                    .dfade_dds = sec.dgap0_dds - hi.dgap0_dds,
+                    .dfade_ddphi = sec.dgap0_ddphi - hi.dgap0_ddphi};
+                contact_point_none(&sec);
+                overlap_point_of(&a, &scan, dz, left ? 0 : jr, left ? jr : r->nx - 1, &p1);
+                overlap_point_of(&a, &scan, dz, left ? jr : 0, left ? r->nx - 1 : jr, &p2);
+                point_of(&a, &p1, &g->valleys.v[0], sl);
+                point_of(&a, &p2, &g->valleys.v[1], sl);
             }
         }
-    } else {
-        contact_point_none(&m);
     }
-    if (!two)
-        contact_point_none(&sec);
     if (found && !two && refine) {
         double sl[3];
         overlap_point_of(&a, &scan, dz, 0, r->nx - 1, &p1);

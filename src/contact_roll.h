@@ -83,6 +83,7 @@ struct contact_roll {
     struct contact_roll_block *block;    /* per ds cell, the bounds of its sample blocks */
     double *sec_block;         /* per sample block: the least sec_rail of its samples */
     double offset_m, cant_rad, radius_m, ds_min_m, ds_step_m;
+    double cos_cant, sin_cant;           /* of cant_rad, once (every point turns by it) */
     int full_scan;             /* tests only: 1 evaluates every sample (no block skipped) */
     enum contact_valley_law valley_law;   /* contact.h */
 };
