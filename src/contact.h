@@ -262,6 +262,22 @@ int contact_table_lookup(const struct contact_table *t, double ds_m, double dphi
  * by their penetrations there (struct contact_valleys), else contact_table_lookup's. */
 int contact_table_lookup_at(const struct contact_table *t, double ds_m, double dphi_rad,
                             double gap_ref_m, double dz_m, struct contact_geometry *g);
+/* One wheel's last lookup_at, for contact_table_lookup_memo. A model asks again for the
+ * same (ds, dphi, dz) where a wheel's pose has not changed: its event functions at the
+ * state its forces were just evaluated at (a sample), and the finite-difference
+ * Jacobian's columns of velocities, bristles and other bodies (39 % of the lookups of a
+ * lumped 3D run at 300 km/h, 74 % on the FE track, 7.5 % of a 2D run). The geometry is
+ * a function of the lookup's arguments alone, so the copy is its bits. */
+struct contact_memo {
+    int valid, rc;
+    const struct contact_table *table;
+    double ds_m, dphi_rad, gap_ref_m, dz_m;
+    struct contact_geometry g;
+};
+/* contact_table_lookup_at through memo (zeroed: empty): the stored geometry when the
+ * table and the arguments are bit for bit the last call's, else the lookup, stored. */
+int contact_table_lookup_memo(const struct contact_table *t, struct contact_memo *memo, double ds_m,
+                              double dphi_rad, double gap_ref_m, double dz_m, struct contact_geometry *g);
 /* Where the first order in dphi of a one-row table without gap profiles holds:
  * |dphi| <= CONTACT_FIRST_ORDER_MAX_RAD. On S1002 / 60E1 its closest gap is off the
  * exact geometry by up to 13 um at 1 mrad and 81 um at 3 mrad, both at the flange root

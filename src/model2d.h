@@ -122,6 +122,7 @@ struct model2d {
     /* wheel-rail contact: per lumped wheel, n_w real contacts in parallel */
     struct profile wheel_profile, rail_profile;
     struct contact_table table;
+    struct contact_memo *memo;              /* per wheel, its last lookup (contact.h) */
     struct contact_track track_geometry;    /* gauge, back-to-back, cant (contact.h) */
     struct derailment_limit derail;         /* the flange over the rail top (derailment.h) */
     struct contact_friction friction_law;   /* per real contact */

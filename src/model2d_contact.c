@@ -136,6 +136,8 @@ int model2d_contact_init(struct model2d *m, const struct model2d_params *p, cons
         return rc;
     if (m->table.roll)
         m->table.roll->valley_law = pair.valley_law_kind;
+    if (!(m->memo = calloc(MODEL2D_WHEELS, sizeof *m->memo)))
+        return error_run("out of memory for the contact lookups' memo");
     /* tape circles at back-to-back / 2 + tape-to-back; rail origins 'offset' inward */
     m->contact_semi_spacing_m = 0.5 * p->back_to_back + p->tape_to_back;
     m->rail_semi_spacing_m = m->contact_semi_spacing_m - m->table.offset_m;
@@ -248,7 +250,7 @@ int model2d_contact_force(const struct model2d *m, int w, const struct model2d_p
     struct contact_geometry g;
     struct point_load pl[2];
     pair_kinematics(m, w, pose, &k);
-    int clamped = contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &g);
+    int clamped = contact_table_lookup_memo(&m->table, &m->memo[w], k.ds, k.dphi, m->gap_ref_m, k.dz, &g);
     double fs = 0, fz = 0, mr = 0, tw[2] = {0, 0}, min_gap = INFINITY;
     double nz[MODEL2D_ZONES] = {0, 0}, sz[MODEL2D_ZONES] = {0, 0}, az[MODEL2D_ZONES] = {0, 0};
     int np = 0, body_r = MODEL2D_RAIL_L + w;
@@ -357,6 +359,8 @@ int model2d_contact_force(const struct model2d *m, int w, const struct model2d_p
 void model2d_contact_release(struct model2d *m)
 {
     contact_table_release(&m->table);
+    free(m->memo);
+    m->memo = NULL;
     profile_release(&m->wheel_profile);
     profile_release(&m->rail_profile);
 }
@@ -368,7 +372,7 @@ void model2d_contact_events(const struct model2d *m, const struct model2d_pose *
         struct pair_kin k;
         struct contact_geometry geo;
         pair_kinematics(m, w, p, &k);
-        contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &geo);
+        contact_table_lookup_memo(&m->table, &m->memo[w], k.ds, k.dphi, m->gap_ref_m, k.dz, &geo);
         zone_deltas(m, &geo, k.dz, g + MODEL2D_ZONES * w);
     }
 }
@@ -381,7 +385,7 @@ double model2d_contact_energy(const struct model2d *m, const struct model2d_pose
         struct pair_kin k;
         struct contact_geometry g;
         pair_kinematics(m, w, p, &k);
-        contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &g);
+        contact_table_lookup_memo(&m->table, &m->memo[w], k.ds, k.dphi, m->gap_ref_m, k.dz, &g);
         e += wheel_energy(m, &g, k.dz, z + MODEL2D_ZONES * w);
     }
     return e;

@@ -305,6 +305,8 @@ int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3
         return rc;
     m->stop_present = stop != 2;
     build_vehicle(m, &p);
+    if (!(m->memo = calloc(MODEL3D_WHEELS, sizeof *m->memo)))
+        return error_run("out of memory for the contact lookups' memo");
     if ((rc = build_contact(m, &p, kv, opt)) < 0) {
         model3d_release(m);
         return rc;
@@ -322,6 +324,8 @@ int model3d_init(struct model3d *m, const struct kvfile *kv, const struct model3
 void model3d_release(struct model3d *m)
 {
     contact_table_release(&m->table);
+    free(m->memo);
+    m->memo = NULL;
     track_fe_release(&m->fe);
     profile_release(&m->wheel_profile);
     profile_release(&m->rail_profile);

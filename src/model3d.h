@@ -172,6 +172,7 @@ struct model3d {
     /* contact */
     struct profile wheel_profile, rail_profile;
     struct contact_table table;
+    struct contact_memo *memo;              /* per wheel, its last lookup (contact.h) */
     struct derailment_limit derail;         /* derailment.h, from the profiles and track */
     double hertz_G, gap_ref_m, radius_ref_m, wheel_radius_m, contact_semi_spacing_m;
     double contact_damping_s_per_m;         /* Hunt-Crossley alpha (0 with dampers off) */

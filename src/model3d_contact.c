@@ -162,7 +162,7 @@ void model3d_contact_events(const struct model3d *m, double t, int wheel, const 
     struct contact_geometry geo;
     double gap, dd[3];
     wheel_kinematics(m, NULL, t, wheel, q, v, &k);
-    contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &geo);
+    contact_table_lookup_memo(&m->table, &m->memo[wheel], k.ds, k.dphi, m->gap_ref_m, k.dz, &geo);
     g[0] = point_exists(&geo.tread) ? contact_point_delta(&geo.tread, m->gap_ref_m, k.dz, &gap, dd)
                                     : -1.0;
     g[1] = point_exists(&geo.flange) ? contact_point_delta(&geo.flange, m->gap_ref_m, k.dz, &gap, dd)
@@ -269,7 +269,7 @@ int model3d_contact_force(const struct model3d *m, const struct model3d_frame *f
     int body = k.body, rail = k.rail;
     double sigma = k.sigma;
     struct contact_geometry g;
-    int clamped = contact_table_lookup_at(&m->table, k.ds, k.dphi, m->gap_ref_m, k.dz, &g) != 0;
+    int clamped = contact_table_lookup_memo(&m->table, &m->memo[wheel], k.ds, k.dphi, m->gap_ref_m, k.dz, &g) != 0;
     double min_gap = INFINITY, cx = 0, ct = 0, fs = 0, fzn = 0, mr = 0;
     double tw[3] = {0, 0, 0};
     double s_creep = model3d_creep_weight(m);

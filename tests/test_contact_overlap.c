@@ -13,6 +13,7 @@
 #include "tap.h"
 
 #include <math.h>
+#include <string.h>
 
 struct scan {
     double grad_max, grad_at, step_max, step_at, pot_err, pot_at;
@@ -87,6 +88,58 @@ static void scan_passage(const struct contact_table *t, double gap_ref, double d
     }
 }
 
+/* The fields of a lookup a model reads, bit for bit. */
+static int same_geometry(const struct contact_geometry *a, const struct contact_geometry *b)
+{
+    const struct contact_point *pa[] = {&a->tread, &a->flange, &a->second, &a->valleys.v[0], &a->valleys.v[1]};
+    const struct contact_point *pb[] = {&b->tread, &b->flange, &b->second, &b->valleys.v[0], &b->valleys.v[1]};
+    int same = !memcmp(&a->gap0_m, &b->gap0_m, sizeof a->gap0_m) &&
+               !memcmp(&a->dgap0_dds, &b->dgap0_dds, sizeof a->dgap0_dds) &&
+               !memcmp(&a->valleys.fade_m, &b->valleys.fade_m, sizeof a->valleys.fade_m) &&
+               a->valleys.two == b->valleys.two;
+    for (size_t i = 0; i < sizeof pa / sizeof pa[0]; i++)
+        same = same && !memcmp(&pa[i]->gap0_m, &pb[i]->gap0_m, sizeof(double)) &&
+               !memcmp(&pa[i]->angle_rad, &pb[i]->angle_rad, sizeof(double)) &&
+               !memcmp(&pa[i]->dgap0_ddphi, &pb[i]->dgap0_ddphi, sizeof(double));
+    return same;
+}
+
+/* contact_table_lookup_memo against contact_table_lookup_at over calls in which each
+ * argument and the table change in turn, each call made twice: the same bits every time,
+ * and every change seen (a memo whose key left an argument out returns the last call's). */
+static void check_memo(const struct contact_table *gap_law, const struct contact_table *overlap, double ref)
+{
+    struct contact_memo memo = {0};
+    struct contact_geometry g0;
+    contact_table_lookup_at(overlap, 6.5e-3, 0.0, ref, 0.0, &g0);
+    double dz = -(g0.gap0_m - ref) - 300e-6;
+    struct {
+        const struct contact_table *t;
+        double ds, dphi, gap_ref, dz;
+    } call[] = {
+        {overlap, 6.5e-3, 0.0, ref, dz},         {overlap, 6.6e-3, 0.0, ref, dz},
+        {overlap, 6.6e-3, 3e-3, ref, dz},        {overlap, 6.6e-3, 3e-3, ref + 20e-6, dz},
+        {overlap, 6.6e-3, 3e-3, ref + 20e-6, dz - 20e-6}, {gap_law, 6.6e-3, 3e-3, ref + 20e-6, dz - 20e-6},
+        {overlap, 6.6e-3, 3e-3, ref + 20e-6, dz - 20e-6}, {overlap, 6.5e-3, 0.0, ref, dz},
+    };
+    int agree = 1, changed = 1;
+    struct contact_geometry prev = {0};
+    for (size_t i = 0; i < sizeof call / sizeof call[0]; i++)
+        for (int twice = 0; twice < 2; twice++) {
+            struct contact_geometry direct, kept;
+            int rc_d = contact_table_lookup_at(call[i].t, call[i].ds, call[i].dphi, call[i].gap_ref, call[i].dz, &direct);
+            int rc_m = contact_table_lookup_memo(call[i].t, &memo, call[i].ds, call[i].dphi, call[i].gap_ref,
+                                                 call[i].dz, &kept);
+            agree = agree && rc_d == rc_m && same_geometry(&direct, &kept);
+            if (i > 0 && !twice)
+                changed = changed && !same_geometry(&direct, &prev);
+            prev = direct;
+        }
+    ok(changed, "memo check: every change of the table, ds, dphi, gap_ref and dz changes the geometry");
+    ok(agree, "contact_table_lookup_memo gives lookup_at's bits through changes of each argument and "
+       "the table, and repeats");
+}
+
 int main(void)
 {
     struct profile wheel = {0}, rail = {0};
@@ -105,6 +158,7 @@ int main(void)
     struct contact_geometry g0;
     contact_table_lookup(&gap_law, 0.0, 0.0, &g0);
     double ref = g0.tread.gap0_m;
+    check_memo(&gap_law, &overlap, ref);
     static const double rolls[] = {-6e-3, -3e-3, 0.0, 3e-3, 6e-3};
     struct scan worst_gap = {0}, worst = {0};
     double roll_gap = 0, roll_grad = 0, roll_step = 0, roll_pot = 0;
