@@ -52,6 +52,8 @@ struct plan {
     size_t n_ladder_new;
     char **models;              /* model_signature of the models checked (check_model) */
     size_t n_models, models_alloc;
+    char **motions;             /* the motions read (check_motion): record, duration, vertical */
+    size_t n_motions, motions_alloc;
     char stage[QUEUE_PATH_MAX]; /* jobs/NAME/plan.tmp.XXXXXX: the new job files, until all are written */
     int have_stage;
 };
@@ -98,6 +100,25 @@ static int check_model(struct plan *p, struct job *j)
     return rc;
 }
 
+/* The job's ground motion read as the run reads it (solver_check_motion) unless a grid
+ * point before it reads the same: its record, window and vertical component. */
+static int check_motion(struct plan *p, struct job *j)
+{
+    const struct kv_entry *vertical = kvfile_find(&j->keys, "vertical");
+    char sig[9000];
+    int n = snprintf(sig, sizeof sig, "%s\n%.17g\n%s", j->record ? j->record : "", j->duration_s,
+                     vertical ? vertical->value : "");
+    if (n < 0 || (size_t)n >= sizeof sig)
+        return solver_check_motion(j);
+    size_t i = 0;
+    while (i < p->n_motions && strcmp(p->motions[i], sig))
+        i++;
+    if (i < p->n_motions)
+        return RQ_OK;
+    int rc = solver_check_motion(j);
+    return rc < 0 ? rc : strlist_push(&p->motions, &p->n_motions, &p->motions_alloc, sig);
+}
+
 /* A grid point checked as 'solve' would check it — its common keys, every key of its
  * model known (a misspelt solver.KEY names the campaign's line), its params files'
  * values (check_model) — and its ID. The job takes kv over. */
@@ -109,6 +130,8 @@ static int check_job(struct plan *p, struct kvfile *kv, char *id)
         rc = solver_check_keys(&j);
     if (rc == RQ_OK)
         rc = check_model(p, &j);
+    if (rc == RQ_OK)
+        rc = check_motion(p, &j);
     if (rc == RQ_OK)
         memcpy(id, j.id, 17);
     job_release(&j);
@@ -459,6 +482,9 @@ int cmd_plan(int argc, char **argv)
     for (size_t i = 0; i < p.n_models; i++)
         free(p.models[i]);
     free(p.models);
+    for (size_t i = 0; i < p.n_motions; i++)
+        free(p.motions[i]);
+    free(p.motions);
     ladder_plan_release(&p.ladder);
     journal_summary_release(&p.js);
     if (p.have_queue)

@@ -75,6 +75,11 @@ int solver_check_keys(struct job *job);
  * bad file fails plan instead of every job at run time. */
 int solver_check_params(struct job *job);
 int solver_check_params_2d(struct job *job);
+/* The job's ground motion read as the run reads it (the horizontal record, cut to its
+ * window, and a vertical record when the job gives one), nothing run: a data file that
+ * is missing or has a bad line is bad input at its FILE:LINE. plan calls it once per
+ * motion a campaign's grid reads (cmd_plan.c). */
+int solver_check_motion(struct job *job);
 int solver_check_params_3d(struct job *job);
 int solver_read_keys_2d(struct job *job);
 int solver_read_keys_3d(struct job *job);

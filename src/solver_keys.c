@@ -149,6 +149,20 @@ int solver_check_params(struct job *job)
                                        : RQ_OK;
 }
 
+int solver_check_motion(struct job *job)
+{
+    struct record rec = {0}, vrec = {0};
+    struct record_options ropt = {.trim_s = job->duration_s, .use_cut = 1};
+    const struct record *src;
+    double factor;
+    int rc = job->record ? record_load(&rec, job->record, &ropt) : RQ_OK;
+    if (rc == RQ_OK && job->record)
+        rc = solver_keys_vertical(job, &rec, &vrec, &src, &factor);
+    record_release(&vrec);
+    record_release(&rec);
+    return rc;
+}
+
 double solver_keys_max_step(const struct record *ground)
 {
     return ground && ground->npts ? fmin(ground->dt_s, 0.01) : 0.01;

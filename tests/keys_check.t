@@ -102,6 +102,23 @@ check "3D: State C does not read the irregularity spectrum (1 job planned)" [ "$
 rq plan jobs/irrb.campaign >o 2>e
 check "... State B fails plan at the spectrum's bad line" \
     sh -c "[ $? -eq 2 ] && grep -q \"^irr.params:[0-9]*: .*\<k\>\" e && [ ! -e jobs/irrb ]"
+# the ground motion is read at plan as the run reads it: a record whose data file is
+# missing or has a bad line fails plan at that file's line, horizontal or vertical
+printf 'file = gone.txt\nunits = g\n' >gone.rec
+printf '0.01\n0.02\nabc\n0.01\n' >bad.txt
+printf 'file = bad.txt\nunits = g\ndt = 0.01\n' >bad.rec
+printf 'model = 2d\nrecords = gone.rec\npga_g = 0.01\n' >jobs/gone.campaign
+rq plan jobs/gone.campaign >o 2>e
+check "a record whose data file is missing fails plan (exit 2) at its manifest's line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^gone.rec:1: .*data file 'gone.txt' not found\" e && [ ! -e jobs/gone ]"
+printf 'model = 2d\nrecords = bad.rec\npga_g = 0.01\n' >jobs/badrec.campaign
+rq plan jobs/badrec.campaign >o 2>e
+check "... a data file with a bad line at that line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"bad.txt:3: .*'abc' is not a finite number\" e && [ ! -e jobs/badrec ]"
+printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.vertical = gone.rec\n' >jobs/vgone.campaign
+rq plan jobs/vgone.campaign >o 2>e
+check "... and a vertical record's missing data file too" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^gone.rec:1: .*not found\" e && [ ! -e jobs/vgone ]"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
