@@ -7,6 +7,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -196,13 +197,32 @@ int kvfile_read(struct kvfile *kv, const char *path)
     return rc;
 }
 
+/* A required key absent: at the line of the file's key closest to it when one is close
+ * (a misspelling: 'bogie_mas_kg' for 'bogie_mass_kg'), else at the file. */
+static int missing_key(const struct kvfile *kv, const char *key)
+{
+    const struct kv_entry *near = NULL;
+    size_t best = SIZE_MAX;
+    for (size_t i = 0; i < kv->count; i++) {
+        const char *name = kv->entries[i].key;
+        size_t d = suggest_distance(key, name);
+        if (!kv->entries[i].used && d < best && suggest_closest(key, &name, 1)) {
+            best = d;
+            near = &kv->entries[i];
+        }
+    }
+    if (near)
+        return error_input(kv->path, near->line, "missing key '%s' (is '%s' here meant?)", key, near->key);
+    return error_input(kv->path, 0, "missing key '%s'", key);
+}
+
 int kvfile_get_string(const struct kvfile *kv, const char *key, const char **out, int required)
 {
     struct kv_entry *e = kvfile_find(kv, key);
     note_asked(kv, key);
     if (!e) {
         if (required)
-            return error_input(kv->path, 0, "missing key '%s'", key);
+            return missing_key(kv, key);
         return 1;
     }
     e->used = 1;

@@ -10,6 +10,7 @@
 #include "kvfile.h"
 #include "record_format.h"
 #include "stochastic.h"
+#include "suggest.h"
 #include "textfile.h"
 
 #include <ctype.h>
@@ -285,10 +286,16 @@ static int manifest_meta(struct record *r, struct kvfile *kv)
     static const char *const roles[] = {"paper", "alternate"};
     const char *path = kv->path;
     int rc;
-    for (size_t i = 0; i < kv->count; i++)
-        if (!one_of(kv->entries[i].key, manifest_keys, sizeof manifest_keys / sizeof manifest_keys[0]))
-            return error_input(path, kv->entries[i].line, "unknown key '%s' in a record manifest",
-                               kv->entries[i].key);
+    size_t n_keys = sizeof manifest_keys / sizeof manifest_keys[0];
+    for (size_t i = 0; i < kv->count; i++) {
+        const char *key = kv->entries[i].key, *near = suggest_closest(key, manifest_keys, n_keys);
+        if (one_of(key, manifest_keys, n_keys))
+            continue;
+        if (near)
+            return error_input(path, kv->entries[i].line,
+                               "unknown key '%s' in a record manifest (did you mean '%s'?)", key, near);
+        return error_input(path, kv->entries[i].line, "unknown key '%s' in a record manifest", key);
+    }
     if (kvfile_find(kv, "duration_s")) {
         rc = kvfile_get_double(kv, "duration_s", &r->cut_s, 1);
         if (rc == RQ_OK && !(r->cut_s > 0))

@@ -88,6 +88,11 @@ printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nparams = typo.params\n' >j
 rq plan jobs/ptypo.campaign >o 2>e
 check "2D: a misspelt key of the params file fails plan at its line" \
     sh -c "[ $? -eq 2 ] && grep -q \"^typo.params:$line: .*unknown key 'car_body_mas_kg'\" e"
+sed 's/^bogie_mass_kg/bogie_mas_kg/' "$RQ_TOP/models/crh-2d.params" >renamed.params
+line=$(grep -n '^bogie_mas_kg' renamed.params | cut -d: -f1)
+rq solve model=2d record=sine:5:2 pga_g=0.01 params=renamed.params >o 2>e
+check "2D: a required key misspelt (so missing) is refused at the misspelling's line, naming both" \
+    sh -c "[ $? -eq 2 ] && [ -n '$line' ] && grep -q \"^renamed.params:$line: .*missing key 'bogie_mass_kg' .*'bogie_mas_kg'\" e"
 sed 's|^wheel_profile = .*|wheel_profile = cone|' "$RQ_TOP/models/crh-3d.params" >cone3d.params
 line=$(grep -n '^wheel_profile = cone' cone3d.params | cut -d: -f1)
 printf 'model = 3d\nstates = C\nrecords = sine:5:2\npga_g = 0.01\nparams = cone3d.params\n' >jobs/cone3d.campaign

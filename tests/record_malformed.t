@@ -87,6 +87,10 @@ reject "a single row" "one.txt:1" one.txt --units g
 printf '0.5\n-1.5\n' >data.txt
 printf 'name = x\nfile = data.txt\nunits = gal\ndt = 0.01\ncolour = red\n' >unknown.rec
 reject "manifest with an unknown key" "unknown.rec:5" unknown.rec
+printf 'name = x\nstaton = y\nfile = data.txt\nunits = gal\ndt = 0.01\n' >near.rec
+rq record info near.rec >"$RQ_TMP/out" 2>"$RQ_TMP/err"
+check "manifest with a misspelt key: exit 2 at its line, the known key suggested" \
+    sh -c "[ $? -eq 2 ] && grep -q \"near.rec:2: error: unknown key 'staton' .*did you mean 'station'\" '$RQ_TMP/err'"
 printf 'name = x\nfile = nowhere.txt\nunits = gal\ndt = 0.01\n' >missing.rec
 reject "manifest whose file is missing" "missing.rec:2" missing.rec
 check "the missing-file message lists the places tried" grep -q "tried: .*nowhere.txt, .*records/nowhere.txt" "$RQ_TMP/err"
