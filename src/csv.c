@@ -119,8 +119,13 @@ int csv_parse(struct csv_table *t, const char *name, const char *text, size_t le
                 field[f++] = text[i++];
             }
         } else {
-            while (i < len && text[i] != ',' && text[i] != '\n' && text[i] != '\r')
+            while (i < len && text[i] != ',' && text[i] != '\n' && text[i] != '\r') {
+                if (text[i] == '"') {   /* RFC 4180: a quote only within a quoted field */
+                    rc = error_input(name, line, "a quote inside an unquoted field");
+                    goto fail;
+                }
                 field[f++] = text[i++];
+            }
         }
         char *cell = malloc(f + 1);
         if (!cell || push(&cells, &n, &cap, cell) != 0) {

@@ -88,6 +88,8 @@ int peaks_from_csv_row(struct peaks *p, const struct csv_table *t, size_t row)
             if (s[0] == '\'' && strchr("=+-@\t\r", s[1]) && s[1])
                 s++;
             snprintf(field, col->size, "%s", s);
+            if (!strcmp(col->name, "status") && strcmp(s, "ok") && strcmp(s, "lifted") && strcmp(s, "derailed"))
+                return error_input(t->path, t->row_line[row], "column status: '%s' is not ok, lifted or derailed", s);
         } else if (*s) {
             char *end;
             double v = strtod(s, &end);

@@ -37,6 +37,8 @@ bad_case "two rows" 3 '%s\r\nj0000000000000ff,2d,C,x.rec,0.05,49,0,0.1,0.1,ok\r\
 bad_case "job_id is not the file name" 2 '%s\r\nj000000000000001,2d,C,x.rec,0.05,49,0,0.1,0.1,ok\r\n' "$H"
 bad_case "state D" 2 '%s\r\nj0000000000000ff,2d,D,x.rec,0.05,49,0,0.1,0.1,ok\r\n' "$H"
 bad_case "row with a missing cell" 2 '%s\r\nj0000000000000ff,2d,C,x.rec,0.05,49,0,0.1,ok\r\n' "$H"
+bad_case "a bare quote in an unquoted field" 2 '%s\r\nj0000000000000ff,2d,C,x.rec,0.05,49,0,0.1,0.1,o"k\r\n' "$H"
+bad_case "a status that is not ok, lifted or derailed" 2 '%s\r\nj0000000000000ff,2d,C,x.rec,0.05,49,0,0.1,0.1,weird\r\n' "$H"
 bad_case "unterminated quote" 2 '%s\r\nj0000000000000ff,2d,C,"x.rec,0.05,49,0,0.1,0.1,ok\r\n' "$H"
 bad_case "negative PGA" 2 '%s\r\nj0000000000000ff,2d,C,x.rec,-0.05,-49,0,0.1,0.1,ok\r\n' "$H"
 
