@@ -254,6 +254,35 @@ static double dt_snap(double dt)
     return fabs(s - dt) <= 1e-9 * dt ? s : dt;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* A time column off its uniform grid at row k (dt fitted end to end): where one step of
+ * the file differs from its usual step (the median of its steps) by over 1 %, that row is
+ * named (a gap or a repeated stretch; the fit spreads it over the whole file), else row k. */
+static int time_gap(const struct record_raw *raw, const char *path, const double *tcol, size_t tn, size_t k,
+                    double dt)
+{
+    double *step = malloc((tn - 1) * sizeof *step);
+    if (!step)
+        return error_run("out of memory reading %s", path);
+    for (size_t i = 1; i < tn; i++)
+        step[i - 1] = tcol[i] - tcol[i - 1];
+    qsort(step, tn - 1, sizeof *step, cmp_double);
+    double usual = dt_snap(step[(tn - 1) / 2]);
+    free(step);
+    for (size_t i = 1; i < tn; i++)
+        if (fabs(tcol[i] - tcol[i - 1] - usual) > 0.01 * usual)
+            return error_input(path, raw->line[i], "time %g follows %g: a step of %g s where the file's "
+                               "step is %g s (the time column must be uniform)", tcol[i], tcol[i - 1],
+                               tcol[i] - tcol[i - 1], usual);
+    return error_input(path, raw->line[k], "time %g breaks the uniform step %g s (expected %g)", tcol[k], dt,
+                       tcol[0] + (double)k * dt);
+}
+
 static int read_two_column(struct record_raw *raw, const char *path, struct lines *it)
 {
     const char *s;
@@ -320,8 +349,7 @@ static int read_two_column(struct record_raw *raw, const char *path, struct line
     double dt = dt_snap((tcol[tn - 1] - tcol[0]) / (double)(tn - 1));
     for (size_t k = 0; k < tn; k++)
         if (fabs(tcol[k] - tcol[0] - (double)k * dt) > 0.01 * dt) {
-            rc = error_input(path, raw->line[k], "time %g breaks the uniform step %g s (expected %g)",
-                             tcol[k], dt, tcol[0] + (double)k * dt);
+            rc = time_gap(raw, path, tcol, tn, k, dt);
             goto fail;
         }
     raw->dt_s = dt;

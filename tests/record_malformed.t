@@ -54,7 +54,10 @@ reject "NaN on the first row (not taken for a header)" "nanfirst.txt:1" nanfirst
 printf '0 0\n0.01 1\n0.01 2\n' >nonmono.txt
 reject "time column not increasing" "nonmono.txt:3" nonmono.txt --units gal
 printf '0 0\n0.01 1\n0.03 2\n0.04 1\n' >nonuni.txt
-reject "time column not uniform" "nonuni.txt:2" nonuni.txt --units gal
+reject "time column not uniform: the row after the gap" "nonuni.txt:3" nonuni.txt --units gal
+awk 'BEGIN { for (i = 0; i < 100; i++) printf "%.2f 0.01\n", (i < 50 ? i : i + 1) / 100 }' >gap.txt
+reject "one gap in 100 rows: named at its row (not where the end-to-end step first strays)" "gap.txt:51" \
+    gap.txt --units g
 printf 'PEER\nX\nUNITS OF G\nNPTS=     5, DT= .01000 SEC\n 0.1 0.2 0.3 0.4\n' >npts.at2
 reject "NPTS larger than the data" "npts.at2:4" npts.at2
 printf 'PEER\nX\nUNITS OF G\nNPTS=     2, DT= .01000 SEC\n 0.1 0.2 0.3 0.4\n' >npts2.at2
