@@ -60,9 +60,12 @@ static void print_info(const struct record *r, const struct record_options *o, d
     if (r->licence)
         printf("licence %s\n", r->licence);
     printf("npts %zu", r->npts);
-    if (r->npts != r->npts_file)
+    /* the window's own line (duration) says where a cut starts and how long it runs */
+    if (r->npts != r->npts_file && o->trim_s > 0)
         printf(" (of %zu, trimmed to %g s)", r->npts_file, o->trim_s);
-    if (r->pad_rows)
+    else if (r->npts != r->npts_file)
+        printf(" (of %zu)", r->npts_file);
+    if (r->pad_rows && !(o->use_cut && r->cut_start_s > 0))   /* a cut from later leaves it out */
         printf(" (the first row, t = 0, a = 0, is a padding row, kept as the t = 0 sample)");
     printf("\ndt %g s\nduration %g s", r->dt_s, record_duration_s(r));
     if (isfinite(r->cut_s))

@@ -66,6 +66,11 @@ check "the substitute says so" has "match substitute"
 rq record info records/kobe-1995-kakogawa-kak090.rec --duration 25 --baseline linear --pga-g 0.05 >"$out"
 check "cut, corrected and scaled: |peak| 0.05 g" has "PGA 49.0 gal = 0.0500 g"
 check "cut to the paper's 25 s" has "npts 2501 (of 4091"
+rq record info records/chichi-1999-chy101-e.rec --cut >"$out"
+check "Chi-Chi cut (30 s from 26 s): npts 6001 of 18001, no trim claimed, no padding row inside" \
+    sh -c "grep -qx 'npts 6001 (of 18001)' '$out' && grep -q 'the cut starts at 26 s' '$out'"
+rq record info records/chichi-1999-chy101-e.rec >"$out"
+check "... uncut: the padding row is the file's first sample" has "npts 18001 (the first row, t = 0, a = 0, is a padding row"
 # from another directory: the manifest's directory leads to ../shared/records
 (cd "$RQ_TMP" && "$RQ_BIN" record info "$RQ_TOP/records/elcentro-1940-ns.rec") >"$out" 2>&1
 check "manifest found its data from another cwd" has "PGA 341.7 gal"
