@@ -474,8 +474,11 @@ int cmd_plan(int argc, char **argv)
     memset(&p, 0, sizeof p);
     char path[PROJECT_PATH_MAX];
     rc = project_enter_campaign(c.args[0], path, sizeof path);
+    if (rc == RQ_OK && dry_run)
+        textfile_hold_writes();   /* what the campaign derives stays in memory */
     if (rc == RQ_OK)
         rc = plan_run(&p, path, dry_run, prune);
+    textfile_release_held();
     if (p.have_stage)       /* a failed plan queues nothing of its grid */
         stage_clean(&p);
     free(p.ids);

@@ -10,9 +10,85 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* ---- writes held in memory (textfile_hold_writes) ---------------------------------- */
+
+struct held_file {
+    char *path, *text;
+    size_t len;
+};
+static struct held_file *held;
+static size_t n_held;
+static int holding;
+
+void textfile_hold_writes(void)
+{
+    holding = 1;
+}
+
+int textfile_holding(void)
+{
+    return holding;
+}
+
+void textfile_release_held(void)
+{
+    for (size_t i = 0; i < n_held; i++) {
+        free(held[i].path);
+        free(held[i].text);
+    }
+    free(held);
+    held = NULL;
+    n_held = 0;
+    holding = 0;
+}
+
+static struct held_file *held_find(const char *path)
+{
+    for (size_t i = 0; i < n_held; i++)
+        if (!strcmp(held[i].path, path))
+            return &held[i];
+    return NULL;
+}
+
+static int hold_write(const char *path, const void *data, size_t len)
+{
+    struct held_file *h = held_find(path);
+    char *text = malloc(len + 1);
+    if (!text)
+        return error_run("out of memory holding %s", path);
+    memcpy(text, data, len);
+    text[len] = '\0';
+    if (!h) {
+        struct held_file *p = realloc(held, (n_held + 1) * sizeof *p);
+        char *name = strdup(path);
+        if (!p || !name) {
+            free(text);
+            free(name);
+            if (p)
+                held = p;
+            return error_run("out of memory holding %s", path);
+        }
+        held = p;
+        h = &held[n_held++];
+        *h = (struct held_file){.path = name};
+    }
+    free(h->text);
+    h->text = text;
+    h->len = len;
+    return RQ_OK;
+}
+
 int textfile_read(const char *path, char **text, size_t *len, size_t max_bytes)
 {
     int rc = RQ_ERR_INPUT;
+    const struct held_file *h = holding ? held_find(path) : NULL;
+    if (h) {
+        if (!(*text = malloc(h->len + 1)))
+            return error_run("out of memory reading %s", path);
+        memcpy(*text, h->text, h->len + 1);
+        *len = h->len;
+        return RQ_OK;
+    }
     char *buf = NULL;
     FILE *fp = fopen(path, "rb");
     if (!fp)
@@ -207,6 +283,8 @@ void textfile_abort(struct textfile_out *out)
 
 int textfile_write_atomic(const char *path, const void *data, size_t len)
 {
+    if (holding)
+        return hold_write(path, data, len);
     struct textfile_out out;
     int rc = textfile_open(&out, path);
     if (rc < 0)

@@ -264,6 +264,8 @@ static int write_if_different(const char *path, const char *text, size_t len)
 static int mkdirs(const char *campaign)
 {
     char buf[600];
+    if (textfile_holding())
+        return RQ_OK;   /* plan --dry-run: the files stay in memory */
     snprintf(buf, sizeof buf, "jobs");
     if (mkdir(buf, 0755) != 0 && errno != EEXIST)
         return error_run("cannot create %s: %s", buf, strerror(errno));

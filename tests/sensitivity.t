@@ -71,12 +71,17 @@ vary_mode = lhs
 vary_samples = 4
 vary_seed = 7
 EOF2
-rq plan --dry-run jobs/l.campaign >/dev/null 2>&1
+rq plan --dry-run jobs/l.campaign >dry.out 2>&1
+check "plan --dry-run of a vary campaign: exit 0 and nothing written (no jobs/l)" \
+    sh -c "[ $? -eq 0 ] && [ ! -e jobs/l ] && [ -z \"\$(ls tmp)\" ]"
+rq plan jobs/l.campaign >/dev/null 2>&1
+check "... its jobs and IDs those plan then queues (the derived files' bytes held in memory)" \
+    sh -c "[ \"\$(awk '/will run \\(new\\)/ { print \$1 }' dry.out | sort)\" = \"\$(ls jobs/l/queue/pending | sed 's/\\.job\$//' | sort)\" ] && [ \$(grep -c 'will run (new)' dry.out) -gt 0 ]"
 check "lhs: 4 samples per base file" [ "$(ls jobs/l/params | wc -l)" -eq 8 ]
 tr -d '\r' <jobs/l/variations.csv >l.csv
 check "lhs: one sample in each quarter of [0.02, 0.04] per base" \
     sh -c "awk -F, '\$5 == \"bump_stop_clearance_m\" { k = int((\$6 - 0.02) / 0.005); n[\$2 \" \" k]++; c++ } END { for (x in n) if (n[x] != 1) exit 1; exit c != 8 }' l.csv"
-cp -r jobs/l/params lhs1 && rm -rf jobs/l && rq plan --dry-run jobs/l.campaign >/dev/null 2>&1
+cp -r jobs/l/params lhs1 && rm -rf jobs/l && rq plan jobs/l.campaign >/dev/null 2>&1
 check "lhs: the same seed, the same samples" diff -r lhs1 jobs/l/params
 
 cat >jobs/p.campaign <<'EOF2'
