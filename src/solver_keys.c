@@ -155,6 +155,8 @@ int solver_check_motion(struct job *job)
     struct record_options ropt = {.trim_s = job->duration_s, .use_cut = 1};
     const struct record *src;
     double factor;
+    if (strcmp(job->model, "2d") && strcmp(job->model, "3d"))
+        return RQ_OK;   /* model=test reads no motion */
     int rc = job->record ? record_load(&rec, job->record, &ropt) : RQ_OK;
     if (rc == RQ_OK && job->record)
         rc = solver_keys_vertical(job, &rec, &vrec, &src, &factor);
