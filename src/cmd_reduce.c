@@ -186,7 +186,7 @@ static const char *const out_names[OUT_COUNT] = {
 
 static void summary(const struct reduce_paths *p, const struct reduce_set *s,
                     const struct threshold_table *t, const struct superposition *sp,
-                    const struct figure_set *f)
+                    const struct figure_set *f, const struct fragility_figure *ffig)
 {
     size_t n[3] = {0, 0, 0};
     for (size_t i = 0; i < s->count; i++)
@@ -225,6 +225,7 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
         drawn += f->drawn[id] != 0;
     for (int k = 0; k < f->nhist; k++)
         drawn += f->hist[k].drawn != 0;
+    drawn += ffig->drawn != 0;
     printf("wrote %s/{peaks,thresholds,superposition,table6,fragility}.csv, report.html and %d"
            " figure%s\n",
            p->out, drawn, drawn == 1 ? "" : "s");
@@ -525,7 +526,7 @@ int cmd_reduce(int argc, char **argv)
     if (rc == RQ_OK)
         rc = textfile_commit(&out[OUT_REPORT]);
     if (rc == RQ_OK)
-        summary(&paths, &set, &thr, &sp, &fig);
+        summary(&paths, &set, &thr, &sp, &fig, &ffig);
     if (rc == RQ_OK && lc.count)
         printf("wrote %s/limitcurve.csv: %zu points, %zu parameter set%s%s\n", paths.out, lc.count,
                lc.sets, lc.sets == 1 ? "" : "s", lfig.drawn ? ", fig_limitcurve.svg" : "");

@@ -282,7 +282,7 @@ static int run_queue(struct queue *q, const struct spool_options *o, int wait_ru
                 n[QUEUE_FAILED], r.list.count);
     memset(&res, 0, sizeof res);
     for (;;) {
-        struct spool_source src = {runner_next, &r, r.list.count, n[QUEUE_DONE]};
+        struct spool_source src = {runner_next, &r, r.list.count, n[QUEUE_DONE], res.elapsed_s};
         struct spool_result wave;
         size_t added = 0;
         snprintf(path, sizeof path, "jobs=%d pending=%zu", o->jobs, r.list.count);

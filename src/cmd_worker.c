@@ -118,7 +118,7 @@ static int work(struct queue *q, const char *id, const struct spool_options *o)
         queue_job_unlock(&s.job);
         return rc;
     }
-    struct spool_source src = {single_next, &s, 1, 0};
+    struct spool_source src = {single_next, &s, 1, 0, 0};
     rc = spool_run(q, &jr, o, &src, &res);
     journal_close(&jr);
     if (rc < 0)

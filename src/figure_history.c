@@ -103,9 +103,11 @@ static double cell(const struct csv_table *t, size_t row, int col)
     return s && *s ? strtod(s, NULL) : NAN;
 }
 
-/* t, ground (gal), max Q/P, max dP/P, max lift (mm), one row per history row. */
-static int write_dat(const struct csv_table *t, const struct wheels *w, FILE *dat)
+/* t, ground (gal), max Q/P, max dP/P, max lift (mm), one row per history row; the
+ * largest lift into *lift_max (0: no wheel left its rail). */
+static int write_dat(const struct csv_table *t, const struct wheels *w, FILE *dat, double *lift_max)
 {
+    *lift_max = 0;
     double p0[MAX_WHEELS];
     for (int k = 0; k < w->n; k++)
         p0[k] = cell(t, 0, w->p[k]);
@@ -120,6 +122,8 @@ static int write_dat(const struct csv_table *t, const struct wheels *w, FILE *da
             if (!(l <= lift))
                 lift = l;
         }
+        if (lift > *lift_max)
+            *lift_max = lift;
         fprintf(dat, "%.6g %.6g %.6g %.6g %.6g\n", cell(t, r, w->t), 100.0 * cell(t, r, w->ground),
                 qp, un, lift);
     }
@@ -127,7 +131,7 @@ static int write_dat(const struct csv_table *t, const struct wheels *w, FILE *da
 }
 
 static void write_script(FILE *gp, const char *dat, const char *out, const char *title,
-                         const struct threshold_limits *lim)
+                         const struct threshold_limits *lim, double lift_max)
 {
     fprintf(gp, "set terminal svg size %d,%d fixed enhanced font 'Sans,11' background rgb 'white'\n"
                 "set encoding utf8\nset output ", FIGURE_HISTORY_WIDTH_PX, FIGURE_HISTORY_HEIGHT_PX);
@@ -141,6 +145,8 @@ static void write_script(FILE *gp, const char *dat, const char *out, const char 
         fprintf(gp, "set ylabel '%s'\n", ylabel[k]);
         fputs(k == 3 ? "set xlabel 't (s)'\nset format x '%g'\n" : "unset xlabel\nset format x ''\n", gp);
         fputs("unset arrow\n", gp);
+        if (k == 3 && !(lift_max > 0))
+            fputs("set yrange [0:1]\n", gp);   /* no lift: an axis, not gnuplot's empty range */
         if (k == 1)
             fprintf(gp, "set arrow from graph 0, first %.6g to graph 1, first %.6g nohead dt 2 "
                         "lc rgb '#d62728'\n", THRESHOLD_WARNING_QP, THRESHOLD_WARNING_QP);
@@ -202,10 +208,11 @@ static int draw_one(struct figure_set *f, const char *scratch, const char *queue
     FILE *fg = fd ? fopen(gpp, "w") : NULL;
     if (rc == RQ_OK && (!fd || !fg))
         rc = error_run("cannot write the history figure's files in %s", scratch);
+    double lift_max = 0;
     if (rc == RQ_OK)
-        rc = write_dat(&t, &w, fd);
+        rc = write_dat(&t, &w, fd, &lift_max);
     if (rc == RQ_OK)
-        write_script(fg, dat, h->tmp, h->title, lim);
+        write_script(fg, dat, h->tmp, h->title, lim, lift_max);
     if (fd && fclose(fd) != 0 && rc == RQ_OK)
         rc = RQ_ERR_RUN;
     if (fg && fclose(fg) != 0 && rc == RQ_OK)

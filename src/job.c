@@ -146,10 +146,11 @@ void job_label(const struct kvfile *kv, char *buf, size_t size)
     const char *g = key_value(kv, "pga_g"), *gal = key_value(kv, "pga_gal");
     const char *speed = key_value(kv, "speed_kmh"), *seed = key_value(kv, "seed");
     char rec[128], par[96];
-    short_name(record ? record : "?", rec, sizeof rec);
+    short_name(record ? record : "no-quake", rec, sizeof rec);   /* State B runs without one */
     short_name(params ? params : model ? model : "?", par, sizeof par);
-    size_t n = (size_t)snprintf(buf, size, "%s %s %s %s %s", rec, par, state ? state : "C",
-                                g ? g : gal ? gal : "-", g ? "g" : gal ? "gal" : "");
+    size_t n = (size_t)snprintf(buf, size, "%s %s %s", rec, par, state ? state : "C");
+    if (n < size && (g || gal))
+        n += (size_t)snprintf(buf + n, size - n, " %s %s", g ? g : gal, g ? "g" : "gal");
     if (n < size && speed && strtod(speed, NULL) != 0)
         n += (size_t)snprintf(buf + n, size - n, " %s km/h", speed);
     if (n < size && seed)

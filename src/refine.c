@@ -180,7 +180,7 @@ static int plan_round(struct round *r, const struct reduce_set *s, const struct 
 
 static int run_round(struct round *r, struct journal *jr, const struct spool_options *o)
 {
-    struct spool_source src = {round_next, r, r->count, 0};
+    struct spool_source src = {round_next, r, r->count, 0, 0};
     struct spool_result res;
     r->next = 0;
     int rc = spool_run(r->q, jr, o, &src, &res);

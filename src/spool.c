@@ -153,7 +153,7 @@ struct spool {
     char **env;             /* environ without our variables, + 2 slots + NULL */
     size_t env_base;
     int stopping, killing, halted, fatal;
-    double t0_s, last_status_s;
+    double t0_s, last_status_s, elapsed_before_s;
 };
 
 static int make_env(struct spool *sp)
@@ -179,7 +179,7 @@ static void write_status(struct spool *sp, const char *state, double now)
     si.state = state;
     si.workers = sp->o->jobs;
     si.counts = sp->counts;
-    si.elapsed_s = now - sp->t0_s;
+    si.elapsed_s = sp->elapsed_before_s + now - sp->t0_s;
     si.eta_s = progress_eta_now_s(&sp->progress, &sp->counts, now);
     si.median_s = progress_median_s(sp->progress.runtimes, sp->progress.n);
     si.jobs_per_min = progress_jobs_per_min(&sp->progress, now);
@@ -686,6 +686,7 @@ int spool_run(struct queue *q, struct journal *jr, const struct spool_options *o
     sp.res = res;
     sp.exe = getenv(SPOOL_ENV_EXE) && *getenv(SPOOL_ENV_EXE) ? getenv(SPOOL_ENV_EXE) : "/proc/self/exe";
     sp.t0_s = mono_s();
+    sp.elapsed_before_s = src->elapsed_before_s;
     sp.counts.total = src->total + src->done_before;
     sp.counts.pending = src->total;
     sp.counts.done = src->done_before;

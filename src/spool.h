@@ -56,6 +56,7 @@ struct spool_source {
     void *ctx;
     size_t total;           /* jobs this run will try: for percentages and the ETA */
     size_t done_before;     /* already done when the run began (progress counts) */
+    double elapsed_before_s;   /* the run's earlier waves (a ladder's), for status.json */
 };
 
 struct spool_result {
