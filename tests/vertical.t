@@ -59,6 +59,7 @@ check "3D: vertical = the same sine as a record: vertical_ratio = 1's run within
         for (i = 1; i <= n; i++) { d = (x[i] - y[i]) / x[i]; if (d > 1e-3 || d < -1e-3) exit 1 } }'
 # the vertical manifest's content enters the job ID, as the record's does
 mkdir -p jobs v
+printf '0\n0.01\n-0.01\n0\n' >v/v.dat   # plan reads the motion as the run would
 printf 'name = v\nfile = v.dat\nunits = g\ndt = 0.01\n' >v/v.rec
 printf 'name = i\nmodel = 2d\nrecords = sine:1:1\npga_g = 0.05\nsolver.vertical = v/v.rec\n' >jobs/i.campaign
 id1=$(rq plan --dry-run jobs/i.campaign 2>/dev/null | grep -o '^j[0-9a-f]*' | head -n 1)
