@@ -36,6 +36,11 @@ struct integrator_system {
     /* df/dy sparsity in CSC, diagonal included: col_ptr[n + 1], row_idx[nnz] */
     const int *col_ptr, *row_idx;
     int nnz;
+    /* optional, per entry: 1 where the right-hand side does not depend on the column at
+     * all (an exact zero the pattern holds: a coarser pattern's ordering and fill, and so
+     * the runs' bits, are kept); the finite-difference colouring leaves them out (fewer
+     * colours, fewer right-hand sides per Jacobian) and sets them 0. NULL: none */
+    const unsigned char *fd_zero;
     /* optional: the Jacobian's values at (t, y), f = f(t, y), in the pattern's order
      * (values[nnz]); NULL: coloured finite differences (integrator_cvode.c) */
     int (*jac)(double t, const double *y, const double *f, double *values, void *user);
@@ -106,9 +111,11 @@ struct integrator_stats {
     double sample_dt_s;         /* the interval actually used */
 };
 
-/* Greedy column colouring of a CSC pattern (n columns): a colour's columns share no row.
+/* Greedy column colouring of a CSC pattern (n columns): a colour's columns share no row
+ * (entries with skip[k] set do not count; skip NULL: none).
  * Returns the number of colours, or RQ_ERR_RUN. */
-int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, int *colour);
+int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, const unsigned char *skip,
+                            int *colour);
 int integrator_cvode_run(const struct integrator_system *sys, const struct integrator_options *opt,
                          double *y, struct integrator_stats *st);
 int integrator_zhai_run(const struct integrator_system *sys, const struct integrator_options *opt,

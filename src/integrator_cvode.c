@@ -100,7 +100,7 @@ static int cv_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_
                 continue;
             double h = u->ytmp[j] - yv[j];
             for (int k = s->col_ptr[j]; k < s->col_ptr[j + 1]; k++)
-                a[k] = (u->ftmp[s->row_idx[k]] - f0[s->row_idx[k]]) / h;
+                a[k] = s->fd_zero && s->fd_zero[k] ? 0.0 : (u->ftmp[s->row_idx[k]] - f0[s->row_idx[k]]) / h;
         }
     }
     return 0;
@@ -147,7 +147,8 @@ static int find_diagonal(const struct integrator_system *s, int *diag)
 }
 
 /* Greedy column colouring (integrator.h). */
-int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, int *colour)
+int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, const unsigned char *skip,
+                            int *colour)
 {
     int n_colours = 0;
     unsigned char *used = calloc((size_t)n * (size_t)n, 1);   /* [colour][row] */
@@ -158,13 +159,14 @@ int integrator_cvode_colour(int n, const int *col_ptr, const int *row_idx, int *
         for (;; c++) {
             int clash = 0;
             for (int k = col_ptr[j]; k < col_ptr[j + 1] && !clash; k++)
-                clash = used[(size_t)c * n + row_idx[k]];
+                clash = !(skip && skip[k]) && used[(size_t)c * n + row_idx[k]];
             if (!clash)
                 break;
         }
         colour[j] = c;
         for (int k = col_ptr[j]; k < col_ptr[j + 1]; k++)
-            used[(size_t)c * n + row_idx[k]] = 1;
+            if (!(skip && skip[k]))
+                used[(size_t)c * n + row_idx[k]] = 1;
         if (c + 1 > n_colours)
             n_colours = c + 1;
     }
@@ -432,7 +434,7 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
     }
     if (find_diagonal(sys, u.diag) < 0)
         goto fail;
-    if (!sys->jac && (u.n_colours = integrator_cvode_colour(n, sys->col_ptr, sys->row_idx, u.colour)) < 0)
+    if (!sys->jac && (u.n_colours = integrator_cvode_colour(n, sys->col_ptr, sys->row_idx, sys->fd_zero, u.colour)) < 0)
         goto fail;
     if (check(SUNContext_Create(NULL, &ctx), "SUNContext_Create") < 0)
         goto fail;

@@ -552,6 +552,50 @@ void model3d_pattern(int *col_ptr, int *row_idx, int *nnz)
     *nnz = count;
 }
 
+/* A state's body: a vehicle body's position or velocity, or -1 for a rail DOF or a
+ * bristle (which group with their wheelset, group()). */
+static int body_of(int i)
+{
+    int dof = i % MODEL3D_NQ;
+    return i < 2 * MODEL3D_NQ && dof < MODEL3D_VEHICLE_DOF ? dof / MODEL3D_DOF_PER_BODY : -1;
+}
+
+/* Of model3d_pattern's entries (same loops, same order), those of a vehicle body's
+ * acceleration rows that only the group coupling puts there: a car or bogie row against
+ * a rail or bristle column (a body's suspension forces read the bodies' own states), a
+ * rail's against a vehicle body's other than its wheelset (the rail's forces are the
+ * pads' and the contact's: its wheelset, its rails, its bristles). */
+void model3d_pattern_zeros(unsigned char *zero)
+{
+    static const int parent[MODEL3D_BODIES] = {-1, 0, 0, 1, 1, 2, 2};
+    int n = MODEL3D_NY, nq = MODEL3D_NQ, count = 0;
+    for (int col = 0; col < n; col++) {
+        int bc = group(col);
+        for (int row = 0; row < n; row++) {
+            int dep = row == col || (row < nq && col == row + nq);
+            int br = group(row), in = dep;
+            if (row >= nq && row < 2 * nq)
+                in |= br == bc || parent[br] == bc || parent[bc] == br;
+            else if (row >= 2 * nq)
+                in |= br == bc;
+            if (!in)
+                continue;
+            if (row >= nq && row < 2 * nq && !dep) {
+                int vr = body_of(row), vc = body_of(col);
+                if (vr >= 0 && vr < MODEL3D_WHEELSET_0)
+                    dep = vc >= 0;                  /* car, bogie: bodies' states only */
+                else if (vr >= MODEL3D_WHEELSET_0)
+                    dep = 1;                        /* a wheelset: its group and its bogie */
+                else
+                    dep = br == bc;                 /* a rail: its wheelset's group alone */
+            } else if (!dep) {
+                dep = 1;                            /* a bristle: its group */
+            }
+            zero[count++] = (unsigned char)!dep;
+        }
+    }
+}
+
 /* atol (m) on displacements; angles atol / lever (car body ~1.5 m, bogie and wheelset
  * ~0.75 m); velocities 1000 atol per second (model2d.c's rate: motion up to ~160 Hz is
  * controlled alike in velocity and displacement). The wheelset pitch (spin

@@ -37,7 +37,7 @@ int model3d_fe_jac_init(struct model3d_fe_jac *J, const struct model3d *m, const
     }
     model3d_pattern(J->vcp, J->vri, &J->vnnz);
     memcpy(J->vtypical, typical, sizeof J->vtypical);
-    if ((J->n_vcolours = integrator_cvode_colour(MODEL3D_NY, J->vcp, J->vri, J->vcolour)) < 0) {
+    if ((J->n_vcolours = integrator_cvode_colour(MODEL3D_NY, J->vcp, J->vri, NULL, J->vcolour)) < 0) {
         model3d_fe_jac_release(J);
         return RQ_ERR_RUN;
     }

@@ -466,6 +466,7 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
 {
     const struct model3d *m = &r->model;
     int fe = m->track == MODEL3D_TRACK_FE, n = fe ? model3d_fe_states(m) : MODEL3D_NY, nnz, rc;
+    unsigned char *fd_zero = NULL;   /* the rigid and lumped tracks' exact zeros */
     int *col_ptr = NULL, *row_idx = NULL, *rate_of = fe ? malloc(sizeof(int) * (size_t)n) : NULL;
     double *atol = malloc(sizeof(double) * (size_t)n), *typical = malloc(sizeof(double) * (size_t)n);
     if (!atol || !typical || (fe && !rate_of)) {
@@ -489,11 +490,13 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
     } else {
         col_ptr = malloc(sizeof(int) * (MODEL3D_NY + 1));
         row_idx = malloc(sizeof(int) * MODEL3D_NY * MODEL3D_NY);
-        if (!col_ptr || !row_idx) {
+        fd_zero = malloc(MODEL3D_NY * MODEL3D_NY);
+        if (!col_ptr || !row_idx || !fd_zero) {
             rc = error_run("out of memory");
             goto done;
         }
         model3d_pattern(col_ptr, row_idx, &nnz);
+        model3d_pattern_zeros(fd_zero);
         model3d_scales(k->atol, atol, typical);
     }
     /* the rail sections RAIL_ATOL_FACTOR times (the FE track's own: model3d_fe_scales),
@@ -506,7 +509,7 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         atol[MODEL3D_NQ + MODEL3D_DOF_PER_BODY * (MODEL3D_WHEELSET_0 + w) + MODEL3D_PITCH] *=
             SPIN_ATOL_FACTOR;
     struct integrator_system sys = {
-        .n = n, .n_q = MODEL3D_NQ, .rhs = rhs3d, .col_ptr = col_ptr, .row_idx = row_idx,
+        .n = n, .n_q = MODEL3D_NQ, .rhs = rhs3d, .col_ptr = col_ptr, .row_idx = row_idx, .fd_zero = fd_zero,
         .n_roots = k->events ? MODEL3D_EVENTS : 0, .roots = roots3d,
         .nnz = nnz, .atol = atol, .typical = typical, .user = r, .jac = fe ? jac3d : NULL,
         .rate_of = rate_of,
@@ -531,6 +534,7 @@ done:
     free(rate_of);
     free(col_ptr);
     free(row_idx);
+    free(fd_zero);
     free(atol);
     free(typical);
     return rc;

@@ -794,8 +794,52 @@ static void test_superposition(void)
            b.max_unloading + c.max_unloading);
 }
 
+/* model3d_pattern_zeros marks only entries the right-hand side does not depend on: on the
+ * lumped track at 300 km/h, every state moved off equilibrium (suspension, creep, the
+ * bristles, the rails' pads all acting), each column perturbed alone leaves the marked
+ * rows' values the same bits; and leaving the marked entries out colours the FD
+ * Jacobian's columns into fewer groups. */
+static void test_pattern_zeros(void)
+{
+    struct kvfile kv;
+    struct model3d m;
+    static int col_ptr[MODEL3D_NY + 1], row_idx[MODEL3D_NY * MODEL3D_NY], colour[MODEL3D_NY];
+    static unsigned char zero[MODEL3D_NY * MODEL3D_NY];
+    double y0[MODEL3D_NY], y[MODEL3D_NY], f0[MODEL3D_NY], f1[MODEL3D_NY];
+    struct model3d_options opt = {.track = "lumped", .dampers = 1, .creep = 1};
+    if (load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y0, NULL) < 0) {
+        ok(0, "model");
+        return;
+    }
+    m.speed_m_s = 300 / 3.6;
+    for (int i = 0; i < MODEL3D_NY; i++)   /* a state off equilibrium, every DOF moved */
+        y0[i] += (i < MODEL3D_NQ ? 2e-4 : i < 2 * MODEL3D_NQ ? 2e-3 : 1e-6) * sin(1.7 * i + 0.3);
+    int nnz, marked = 0, moved = 0;
+    model3d_pattern(col_ptr, row_idx, &nnz);
+    model3d_pattern_zeros(zero);
+    model3d_eval(&m, 0, y0, f0, NULL);
+    for (int j = 0; j < MODEL3D_NY; j++) {
+        memcpy(y, y0, sizeof y);
+        y[j] += fmax(fabs(y0[j]), 1e-4) * 1e-3;
+        model3d_eval(&m, 0, y, f1, NULL);
+        for (int k = col_ptr[j]; k < col_ptr[j + 1]; k++)
+            if (zero[k]) {
+                marked++;
+                moved += memcmp(&f0[row_idx[k]], &f1[row_idx[k]], sizeof(double)) != 0;
+            }
+    }
+    int all = integrator_cvode_colour(MODEL3D_NY, col_ptr, row_idx, NULL, colour);
+    int fewer = integrator_cvode_colour(MODEL3D_NY, col_ptr, row_idx, zero, colour);
+    ok(marked > 0 && moved == 0, "pattern zeros: %d entries marked, %d of them moved by their column", marked,
+       moved);
+    ok(fewer < all, "the FD colouring without them: %d colours, against %d", fewer, all);
+    model3d_release(&m);
+    kvfile_release(&kv);
+}
+
 int main(void)
 {
+    test_pattern_zeros();
     test_static();
     test_smooth_track();
     test_lateral_decay();
