@@ -30,14 +30,16 @@ int model3d_fe_jac_init(struct model3d_fe_jac *J, const struct model3d *m, const
     J->row_idx = row_idx;
     J->nnz = nnz;
     J->vri = malloc(sizeof(int) * MODEL3D_NY * MODEL3D_NY);
+    J->vzero = malloc(MODEL3D_NY * MODEL3D_NY);
     J->jb = calloc((size_t)MODEL3D_NY * MODEL3D_NY, sizeof *J->jb);
-    if (!J->vri || !J->jb) {
+    if (!J->vri || !J->vzero || !J->jb) {
         model3d_fe_jac_release(J);
         return error_run("out of memory");
     }
     model3d_pattern(J->vcp, J->vri, &J->vnnz);
+    model3d_pattern_zeros(J->vzero);
     memcpy(J->vtypical, typical, sizeof J->vtypical);
-    if ((J->n_vcolours = integrator_cvode_colour(MODEL3D_NY, J->vcp, J->vri, NULL, J->vcolour)) < 0) {
+    if ((J->n_vcolours = integrator_cvode_colour(MODEL3D_NY, J->vcp, J->vri, J->vzero, J->vcolour)) < 0) {
         model3d_fe_jac_release(J);
         return RQ_ERR_RUN;
     }
@@ -47,8 +49,10 @@ int model3d_fe_jac_init(struct model3d_fe_jac *J, const struct model3d *m, const
 void model3d_fe_jac_release(struct model3d_fe_jac *J)
 {
     free(J->vri);
+    free(J->vzero);
     free(J->jb);
     J->vri = NULL;
+    J->vzero = NULL;
     J->jb = NULL;
 }
 
@@ -74,7 +78,7 @@ static void vehicle_jacobian(struct model3d_fe_jac *J, const struct model3d *m, 
                 continue;
             double h = yp[j] - yb[j];
             for (int k = J->vcp[j]; k < J->vcp[j + 1]; k++)
-                J->jb[(size_t)J->vri[k] * MODEL3D_NY + j] = (f1[J->vri[k]] - f0[J->vri[k]]) / h;
+                J->jb[(size_t)J->vri[k] * MODEL3D_NY + j] = J->vzero[k] ? 0.0 : (f1[J->vri[k]] - f0[J->vri[k]]) / h;
         }
     }
 }
