@@ -111,8 +111,12 @@ check "a job sleeping 0.3 s: runtime_s >= 0.3, cpu_s < 0.1" \
 check "a job that burns 0.2 s of CPU: 0.2 <= cpu_s < runtime_s" \
     sh -c "echo '$cpus' | awk '\$2 >= 0.2 && \$2 < \$1 { n++ } END { exit n != 1 }'"
 rq status u >ustatus.out 2>&1
-check "status: the CPU per job from the journal (median, sum over 2 jobs)" \
-    grep -Eq '^CPU per job: median 0\.[1-2][0-9]* s, 0\.2[0-9]* s in all over 2 jobs$' ustatus.out
+# the journal's own figures (their size depends on the build: a sanitized job's start
+# costs 0.05 s of CPU): the median of two is their mean
+want=$(echo "$cpus" | awk '{ s += $2 } END { printf "CPU per job: median %.3g s, %.4g s in all over 2 jobs", s / 2, s }')
+sum_ok=$(echo "$cpus" | awk '{ s += $2 } END { print (s >= 0.2 && s < 0.5) }')
+check "status: the CPU per job from the journal (median, sum over 2 jobs: '$want')" \
+    sh -c "grep -qx '$want' ustatus.out && [ '$sum_ok' = 1 ]"
 
 # The updating line on a terminal (script(1) gives the run a pty).
 if command -v script >/dev/null 2>&1; then
