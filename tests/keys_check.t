@@ -112,18 +112,19 @@ check "... State B fails plan at the spectrum's bad line" \
 printf 'file = gone.txt\nunits = g\n' >gone.rec
 printf '0.01\n0.02\nabc\n0.01\n' >bad.txt
 printf 'file = bad.txt\nunits = g\ndt = 0.01\n' >bad.rec
-printf 'model = 2d\nrecords = gone.rec\npga_g = 0.01\n' >jobs/gone.campaign
-rq plan jobs/gone.campaign >o 2>e
+# plan_refused NAME CAMPAIGN PATTERN: plan of CAMPAIGN (printf text) exits 2 with PATTERN
+# on stderr and queues nothing
+plan_refused() {
+    printf "$2" >"jobs/$1.campaign"
+    rq plan "jobs/$1.campaign" >o 2>e
+    [ $? -eq 2 ] && grep -q "$3" e && [ ! -e "jobs/$1" ]
+}
 check "a record whose data file is missing fails plan (exit 2) at its manifest's line" \
-    sh -c "[ $? -eq 2 ] && grep -q \"^gone.rec:1: .*data file 'gone.txt' not found\" e && [ ! -e jobs/gone ]"
-printf 'model = 2d\nrecords = bad.rec\npga_g = 0.01\n' >jobs/badrec.campaign
-rq plan jobs/badrec.campaign >o 2>e
+    plan_refused gone 'model = 2d\nrecords = gone.rec\npga_g = 0.01\n' "^gone.rec:1: .*data file 'gone.txt' not found"
 check "... a data file with a bad line at that line" \
-    sh -c "[ $? -eq 2 ] && grep -q \"bad.txt:3: .*'abc' is not a finite number\" e && [ ! -e jobs/badrec ]"
-printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.vertical = gone.rec\n' >jobs/vgone.campaign
-rq plan jobs/vgone.campaign >o 2>e
+    plan_refused badrec 'model = 2d\nrecords = bad.rec\npga_g = 0.01\n' "bad.txt:3: .*'abc' is not a finite number"
 check "... and a vertical record's missing data file too" \
-    sh -c "[ $? -eq 2 ] && grep -q \"^gone.rec:1: .*not found\" e && [ ! -e jobs/vgone ]"
+    plan_refused vgone 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.vertical = gone.rec\n' "^gone.rec:1: .*not found"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
