@@ -90,7 +90,9 @@ int main(void)
     char dt[32];
     base[4] = "integrator=zhai";
     base[5] = dt;
-    static const double ladder[] = {4e-4, 3e-4, 2e-4, 1.5e-4, 1e-4, 7.5e-5, 5e-5, 2.5e-5, 1e-5};
+    /* from the largest step a job may ask of Zhai's method (solver_keys_limits: 1e-4 s,
+     * its stability limit on these models; a larger dt_s is bad input, not a run) */
+    static const double ladder[] = {1e-4, 7.5e-5, 5e-5, 2.5e-5, 1e-5};
     for (size_t i = 0; i < sizeof ladder / sizeof ladder[0]; i++) {
         double h = ladder[i];
         snprintf(dt, sizeof dt, "dt_s=%.3g", h);
@@ -100,7 +102,7 @@ int main(void)
         int good = !isnan(t) && !strcmp(z.status, "ok") && err < 0.01;
         if (!good) {
             printf("  Zhai dt %.3g s: %s\n", h,
-                   isnan(t) ? "diverged" : strcmp(z.status, "ok") ? z.status : "not within 1 %");
+                   isnan(t) ? "the run failed" : strcmp(z.status, "ok") ? z.status : "not within 1 %");
             continue;
         }
         t = solve(6, base, 3, &z);
