@@ -219,8 +219,10 @@ static size_t curve_points(const struct reduce_row *const *rows, size_t n,
     for (size_t i = 0; i < n; i++) {
         const struct peaks *p = &rows[i]->p;
         double v = threshold_index_value(p, ix);
-        if (!strcmp(p->status, "derailed"))
-            v = INFINITY; /* a derailed run reaches every limit (the ladder stops there too) */
+        /* a derailed run reaches every limit (the ladder stops there too), of an index the
+         * run has: a train at rest has no 2 m average (max_qp_2m empty: no data) */
+        if (!strcmp(p->status, "derailed") && !(ix == THRESHOLD_QP_2M && !(p->speed_kmh > 0)))
+            v = INFINITY;
         if (m > 0 && same_level(pts[m - 1].pga_gal, p->pga_gal)) {
             pts[m - 1].value = max_present(pts[m - 1].value, v);
             pts[m - 1].stop_impacts = max_present(pts[m - 1].stop_impacts, rows[i]->p.stop_impacts);

@@ -325,6 +325,13 @@ static void test_derailed(void)
        "derailed at 50 gal (max Q/P 0.05 there): Q/P 0.20 reached at that level");
     ok(x && x->c.pga_gal == 40.0, "... the crossing put at the level below, 40 gal");
     threshold_release(&t);
+    struct threshold_limits other;   /* the other bases, as reduce writes them */
+    threshold_other_bases(&lim, &other);
+    threshold_compute(&t, &s, &other);
+    const struct threshold_row *m2 = find(&t, 0, "x.rec", THRESHOLD_QP_2M, 0.20);
+    ok(m2 && m2->c.status == THRESHOLD_NO_DATA,
+       "... but the 2 m average of a train at rest stays 'no data' (no threshold from the derailment)");
+    threshold_release(&t);
     reduce_release(&s);
 }
 
