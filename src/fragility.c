@@ -185,3 +185,10 @@ double fragility_im_at(const struct fragility_fit *f, double p)
         return NAN;
     return f->theta * exp(f->beta * fragility_norm_quantile(p));
 }
+
+void fragility_beta_band(double beta, double se_beta, double *lo, double *hi)
+{
+    double w = 1.96 * se_beta / beta;
+    *lo = beta * exp(-w);
+    *hi = beta * exp(w);
+}

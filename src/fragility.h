@@ -45,6 +45,11 @@ struct fragility_fit {
 /* Standard normal CDF and its inverse (0 < p < 1; NaN outside). */
 double fragility_norm_cdf(double u);
 double fragility_norm_quantile(double p);
+/* The asymptotic 95 % band of the dispersion beta > 0 from its standard error: on ln beta
+ * (delta method, se(ln beta) = se / beta), beta exp(-+1.96 se / beta), so it stays
+ * positive (beta -+ 1.96 se went below 0 where the fit is loose: -0.100 for a beta of
+ * 0.067 on three motions' PGV); to first order in se / beta the same as beta -+ 1.96 se. */
+void fragility_beta_band(double beta, double se_beta, double *lo, double *hi);
 
 /* Fit (1) to the points; points with n <= 0 or x <= 0 are ignored. */
 void fragility_fit_mle(const struct fragility_point *pts, size_t n, struct fragility_fit *out);

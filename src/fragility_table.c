@@ -238,7 +238,7 @@ static void bootstrap(struct group *g, const struct fragility_options *o, struct
     row->im_at_p_hi = percentile(xp, ok, 0.975);
 }
 
-/* The asymptotic band: +-1.96 SE of ln theta and beta. */
+/* The asymptotic band: +-1.96 SE of ln theta and of ln beta (fragility_beta_band). */
 static void fisher_band(const struct fragility_options *o, struct fragility_row *row)
 {
     const struct fragility_fit *f = &row->fit;
@@ -247,8 +247,7 @@ static void fisher_band(const struct fragility_options *o, struct fragility_row 
     double zq = fragility_norm_quantile(o->probability);
     row->theta_lo = f->theta * exp(-1.96 * f->se_ln_theta);
     row->theta_hi = f->theta * exp(1.96 * f->se_ln_theta);
-    row->beta_lo = f->beta - 1.96 * f->se_beta;
-    row->beta_hi = f->beta + 1.96 * f->se_beta;
+    fragility_beta_band(f->beta, f->se_beta, &row->beta_lo, &row->beta_hi);
     double sd = sqrt(fmax(0.0, f->se_ln_theta * f->se_ln_theta + zq * zq * f->se_beta * f->se_beta +
                                    2 * zq * f->cov_ln_theta_beta));
     row->im_at_p_lo = row->im_at_p * exp(-1.96 * sd);

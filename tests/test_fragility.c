@@ -105,6 +105,20 @@ static void test_known_lognormal(void)
     ok(cover_b >= 360 && cover_b <= 396, "beta: +-1.96 SE covers the truth 90-99 %% of the time");
 }
 
+/* The dispersion's asymptotic band stays positive where the fit is loose (beta - 1.96 se
+ * went to -0.100 for a beta of 0.067), brackets beta log-symmetrically, and is beta -+ 1.96
+ * se to first order where se is small. */
+static void test_beta_band(void)
+{
+    double lo, hi;
+    fragility_beta_band(0.0669, 0.0850, &lo, &hi);
+    ok(lo > 0 && lo < 0.0669 && hi > 0.0669 && fabs(lo * hi - 0.0669 * 0.0669) < 1e-12,
+       "beta 0.067, se 0.085: band [%.4f, %.4f], positive, log-symmetric", lo, hi);
+    fragility_beta_band(0.5, 0.001, &lo, &hi);
+    ok(fabs(lo - (0.5 - 1.96e-3)) < 1e-5 && fabs(hi - (0.5 + 1.96e-3)) < 1e-5,
+       "beta 0.5, se 0.001: [%.6f, %.6f], beta -+ 1.96 se to first order", lo, hi);
+}
+
 static void test_no_fit(void)
 {
     struct fragility_fit f;
@@ -126,6 +140,7 @@ static void test_no_fit(void)
 
 int main(void)
 {
+    test_beta_band();
     test_normal();
     test_two_stripes();
     test_three_stripes();
