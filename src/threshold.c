@@ -242,6 +242,18 @@ static size_t curve_points(const struct reduce_row *const *rows, size_t n,
  * that failed or are not done (s->missing). */
 static void mark_incomplete(const struct reduce_set *s, const struct reduce_row *curve, struct threshold_row *row)
 {
+    if (row->c.status == THRESHOLD_REACHED) {
+        /* a bracket across levels that failed or are not done holds, but its
+         * interpolation spans them: the note says so (the status stays) */
+        size_t inside = 0;
+        for (size_t i = 0; i < s->n_missing; i++)
+            inside += reduce_same_curve(curve, &s->missing[i]) && s->missing[i].p.pga_gal > row->c.lower_gal &&
+                      s->missing[i].p.pga_gal < row->c.upper_gal;
+        if (inside)
+            snprintf(row->note, sizeof row->note, "%zu level%s between %.4g and %.4g gal failed or not done",
+                     inside, inside == 1 ? "" : "s", row->c.lower_gal, row->c.upper_gal);
+        return;
+    }
     if (row->c.status != THRESHOLD_NOT_REACHED)
         return;
     for (size_t i = 0; i < s->n_missing; i++)

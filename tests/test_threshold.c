@@ -264,6 +264,34 @@ static void test_missing_levels(void)
     reduce_release(&s);
 }
 
+/* A crossing bracketed across a level that failed: the bracket (50-70 gal) holds and
+ * stays "reached", and its note says the interpolation spans the missing 60 gal level. */
+static void test_missing_inside(void)
+{
+    struct reduce_set s = {0};
+    for (int i = 1; i <= 10; i++) {
+        struct reduce_row z = make_row("z.rec", "C", 10.0 * i, 0.01 + 0.035 * i, 0, 0.1);
+        if (i != 6)
+            reduce_add(&s, &z);
+    }
+    struct reduce_row m = make_row("z.rec", "C", 60.0, NAN, NAN, 0.1);
+    s.missing = &m;
+    s.n_missing = 1;
+    struct threshold_limits lim;
+    struct threshold_table t;
+    threshold_limits_default(&lim);
+    threshold_compute(&t, &s, &lim);
+    const struct threshold_row *z = find(&t, 0, "z.rec", THRESHOLD_QP, 0.20);
+    ok(z && z->c.status == THRESHOLD_REACHED && z->c.lower_gal == 50.0 && z->c.upper_gal == 70.0 &&
+       strstr(z->note, "1 level between 50 and 70 gal failed or not done") != NULL,
+       "a crossing bracketed across a failed level: reached, its note naming the level inside ('%s')",
+       z ? z->note : "");
+    threshold_release(&t);
+    s.missing = NULL;
+    s.n_missing = 0;
+    reduce_release(&s);
+}
+
 /* Stop-governed: the run at the first level reaching the limit struck the bump stop.
  * x crosses 0.2 at 50 gal (its 50 gal run has 3 impacts, those below none); y crosses
  * later at 75 gal, without impacts. Not monotonic above (0.25 at 50, 0.15 at 60): the
@@ -357,6 +385,7 @@ int main(void)
     test_missing_levels();
     test_stop_governed();
     test_derailed();
+    test_missing_inside();
     test_limits();
     return tap_done();
 }
