@@ -166,10 +166,17 @@ static void history_row(struct run3d *r, double t, const double *y,
 {
     FILE *fp = r->hist.fp;
     const struct model3d *m = &r->model;
+    double yb[MODEL3D_NY];
+    /* on the FE track the rail columns are the FE rails' displacements and rates under
+     * each wheel (the state's own rail sections are held at zero: model3d_fe.h) */
+    if (m->track == MODEL3D_TRACK_FE)
+        model3d_fe_vehicle_state(m, t, y, yb);
+    else
+        memcpy(yb, y, sizeof yb);
     csv_put_number(fp, t, 10, 1);
     csv_put_number(fp, m->ground ? record_accel_at(m->ground, t) : 0.0, 10, 0);
     for (int i = 0; i < 2 * MODEL3D_NQ; i++)
-        csv_put_number(fp, y[i], 12, 0);
+        csv_put_number(fp, yb[i], 12, 0);
     for (int w = 0; w < MODEL3D_WHEELS; w++) {
         double cols[] = {wh[w].q_n * 1e-3, wh[w].p_n * 1e-3, wh[w].lift_m * 1e3, wh[w].ds_m * 1e3};
         for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)

@@ -103,4 +103,11 @@ c=$RQ_TMP/chatter.csv
 timeout 120 "$RQ_BIN" solve model=3d state=C speed_kmh=300 record=sine:5:1.12 pga_g=0.08 duration_s=2.3 >"$c" 2>"$RQ_TMP/err"
 check "a flange-edge chatter at 300 km/h: exit 0 in $(col steps "$c") steps (21,351 while every root restarted), $(col rhs_evals "$c") right-hand sides" \
     awk -v s="$(col steps "$c")" -v r="$(col rhs_evals "$c")" 'BEGIN { exit !(s > 0 && s < 10000 && r < 300000) }'
+# on the FE track the history's rail columns are the FE rails under each wheel (the
+# state's own rail sections are held at zero): the static deflection under a wheel
+h=$RQ_TMP/fe_hist.csv
+rq solve --history "$h" model=3d track=fe state=C record=sine:5:2 pga_g=0.05 duration_s=0.1 >/dev/null 2>"$RQ_TMP/err"
+z=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "rail_w1l_z_m") c = i } NR == 2 { print $c }' "$h")
+check "FE history: the rail under wheel 1 left deflects by 0.1-1 mm at rest ($z m)" \
+    awk -v z="$z" 'BEGIN { exit !(z < -1e-4 && z > -1e-3) }'
 done_testing
