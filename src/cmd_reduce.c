@@ -209,6 +209,8 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
         printf("warning threshold (State C, %s %.2f", g->index == THRESHOLD_QP ? "Q/P" : threshold_index_name(g->index), g->limit);
         if (g->params[0])
             printf(", %s", g->params);
+        if (g->options && g->options[0])
+            printf(", %s", g->options);
         if (g->c.status == THRESHOLD_REACHED || g->c.status == THRESHOLD_AT_LOWEST)
             printf("): %s%.1f gal = %.4f g, governed by %s\n",
                    g->c.status == THRESHOLD_AT_LOWEST ? "at most " : "", g->c.pga_gal,

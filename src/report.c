@@ -67,12 +67,21 @@ static const char style[] =
 
 /* ---- the warning threshold and the published ones ------------------------------------ */
 
-static void set_name(FILE *fp, const struct threshold_row *r)
+void report_put_set_name(FILE *fp, const char *model, const char *params, const char *options)
 {
     fputs("model ", fp);
-    html(fp, r->model);
+    html(fp, model);
     fputs(", parameters ", fp);
-    html(fp, r->params[0] ? r->params : "(the model's default)");
+    html(fp, params[0] ? params : "(the model's default)");
+    if (options && options[0]) {
+        fputs(", ", fp);
+        html(fp, options);
+    }
+}
+
+static void set_name(FILE *fp, const struct threshold_row *r)
+{
+    report_put_set_name(fp, r->model, r->params, r->options);
 }
 
 static void record_label(FILE *fp, const char *key)
@@ -522,7 +531,9 @@ static void pair_row(FILE *fp, const struct superposition_pair *p)
             fputs("</td>", fp);
         }
     }
-    fputs("</tr>\n", fp);
+    fputs("<td>", fp);   /* a set that differs by a solver option (track) reads apart */
+    html(fp, p->a->options[0] ? p->a->options : "(defaults)");
+    fputs("</td></tr>\n", fp);
 }
 
 /* Our Table 6 rows at the level nearest 0.1 g (the paper's), beside the paper's. */
@@ -587,7 +598,7 @@ static void section_superposition(FILE *fp, const struct report_input *in)
         fputs("<table><tr><th>record</th><th>PGA (gal)</th><th>speed (km/h)</th>"
               "<th>Q/P A</th><th>B</th><th>C</th><th>B + C</th><th>|A &minus; (B + C)|</th>"
               "<th>rel.</th><th>&Delta;P/P A</th><th>B</th><th>C</th><th>B + C</th>"
-              "<th>|A &minus; (B + C)|</th><th>rel.</th></tr>\n", fp);
+              "<th>|A &minus; (B + C)|</th><th>rel.</th><th>options (track, ...)</th></tr>\n", fp);
         for (size_t i = 0; i < sp->npairs && i < REPORT_MAX_PAIRS; i++)
             pair_row(fp, &sp->pairs[i]);
         fputs("</table>\n", fp);

@@ -50,6 +50,9 @@ struct report_input {
 void report_put_html(FILE *fp, const char *s);
 void report_put_number(FILE *fp, const char *fmt, double v);
 void report_put_record(FILE *fp, const char *key);
+/* "model M, parameters P[, options O]": a set of curves named so that two sets that
+ * differ only by a solver option (solver.track = rigid, lumped) read apart. */
+void report_put_set_name(FILE *fp, const char *model, const char *params, const char *options);
 
 void report_write_html(FILE *fp, const struct report_input *in);
 

@@ -27,18 +27,6 @@ static const char *basis_label(enum threshold_index ix)
     return "?";
 }
 
-/* "model M, parameters P[, options O]", escaped. */
-static void set_name(FILE *fp, const char *model, const char *params, const char *options)
-{
-    fputs("model ", fp);
-    report_put_html(fp, model);
-    fputs(", parameters ", fp);
-    report_put_html(fp, params[0] ? params : "(the model's default)");
-    if (options && options[0]) {
-        fputs(", ", fp);
-        report_put_html(fp, options);
-    }
-}
 
 static const char *opt(const char *s) { return s ? s : ""; }
 
@@ -150,7 +138,7 @@ static void section_bases(FILE *fp, const struct report_sure_input *in)
         if (!w->warning)
             continue;
         fputs("<p><b>", fp);
-        set_name(fp, w->model, w->params, w->options);
+        report_put_set_name(fp, w->model, w->params, w->options);
         fputs("</b></p>\n<table><tr><th>basis</th><th>limit</th><th>PGA (gal)</th>"
               "<th>governed by</th><th>stop-governed</th><th>ours: El Centro 0.1 g</th>"
               "<th>paper text</th><th>paper Table 6</th></tr>\n", fp);
@@ -312,7 +300,7 @@ static void section_sure(FILE *fp, const struct report_sure_input *in)
             a->speed_kmh == f->rows[i].speed_kmh)
             continue;
         fputs("<h3>", fp);
-        set_name(fp, a->model, a->params, a->options);
+        report_put_set_name(fp, a->model, a->params, a->options);
         fputs(", State ", fp);
         report_put_html(fp, a->state);
         fprintf(fp, ", %g km/h</h3>\n", a->speed_kmh);

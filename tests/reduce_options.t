@@ -93,4 +93,10 @@ check "two tracks: table6.csv has C, B, A per track, named in its options column
     sh -c "[ \$(grep -c ',track=fe\$' trt.csv) -eq 3 ] && [ \$(grep -c ',track=lumped\$' trt.csv) -eq 3 ]"
 check "two tracks: the report's Table 6 names each track" \
     sh -c "grep -q '<td>track=fe</td>' results/tr/report.html && grep -q '<td>track=lumped</td>' results/tr/report.html"
+check "two tracks: the superposition table's rows name their track" \
+    sh -c "grep -Eq '( %|—)</td><td>track=fe</td></tr>' results/tr/report.html && grep -Eq '( %|—)</td><td>track=lumped</td></tr>' results/tr/report.html"
+check "two tracks: the headline's two sets read apart (', track=fe' and ', track=lumped')" \
+    sh -c "grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=fe:' results/tr/report.html && grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=lumped:' results/tr/report.html"
+check "... and so do the summary's lines" \
+    sh -c "grep -q 'warning threshold (State C, Q/P 0.20, track=fe)' tr.out && grep -q 'warning threshold (State C, Q/P 0.20, track=lumped)' tr.out"
 done_testing
