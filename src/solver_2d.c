@@ -106,10 +106,15 @@ static void history_row(const struct model2d *m, FILE *fp, double t, const doubl
         const struct model2d_wheel *o = &wh[w];
         double qp = o->lifted || !(o->p_n > 0) ? NAN : o->q_n / o->p_n;
         const double *z = y + 2 * m->nq + MODEL2D_ZONES * w;
+        /* a zone without a contact point has the table's "no point" gap: an empty cell,
+         * not -1000 mm of penetration */
+        double dm[MODEL2D_ZONES];
+        for (int zn = 0; zn < MODEL2D_ZONES; zn++)
+            dm[zn] = o->delta_m[zn] < -0.5 * CONTACT_NO_POINT_GAP_M ? NAN : o->delta_m[zn] * 1e3;
         double cols[] = {o->q_n * 1e-3, o->p_n * 1e-3, qp, o->lift_m * 1e3, o->ds_m * 1e3,
                          o->sliding, o->normal_n[0] * 1e-3, o->tangential_n[0] * 1e-3,
-                         o->delta_m[0] * 1e3, o->angle_rad[0], z[0], o->normal_n[1] * 1e-3,
-                         o->tangential_n[1] * 1e-3, o->delta_m[1] * 1e3, o->angle_rad[1], z[1]};
+                         dm[0], o->angle_rad[0], z[0], o->normal_n[1] * 1e-3,
+                         o->tangential_n[1] * 1e-3, dm[1], o->angle_rad[1], z[1]};
         for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
             csv_put_number(fp, cols[c], 10, 0);
     }
