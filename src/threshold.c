@@ -360,6 +360,18 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
     if (untested)
         snprintf(g->note, sizeof g->note, "%.120s was run only up to %.4g gal and may govern",
                  untested->record, untested->c.max_level_gal);
+    /* A record over the limit at its lowest level crossed somewhere below that level: where
+     * that level is above the governing value (in PGA, PGV or SI), it may govern too. */
+    const struct threshold_row *below = NULL;
+    for (size_t i = first; i < last && !untested; i++) {
+        const struct threshold_row *r = &t->rows[i];
+        if (r != best && r->index == ix && r->limit == limit && r->c.status == THRESHOLD_AT_LOWEST &&
+            (r->c.pga_gal > best->c.pga_gal || r->c.pgv_cm_s > min_pgv || r->c.si_cm > min_si))
+            below = r;
+    }
+    if (below)
+        snprintf(g->note, sizeof g->note, "%.120s was over the limit at its lowest level, %.4g gal, and may "
+                 "govern", below->record, below->c.pga_gal);
 }
 
 static int add_governing(struct threshold_table *t, size_t first, const struct threshold_limits *lim)

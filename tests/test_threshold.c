@@ -292,6 +292,33 @@ static void test_missing_inside(void)
     reduce_release(&s);
 }
 
+/* A record over the limit already at its lowest level (y: run from 100 gal) crossed
+ * somewhere below it, maybe below the governing crossing (x: 75 gal): the governing row
+ * says y may govern. */
+static void test_lowest_may_govern(void)
+{
+    struct reduce_set s = {0};
+    for (int i = 5; i <= 10; i++) {
+        struct reduce_row x = make_row("x.rec", "C", 10.0 * i, 0.04 * (i - 5) + 0.1, 0, 0.1);
+        reduce_add(&s, &x);
+        struct reduce_row y = make_row("y.rec", "C", 10.0 * i + 50.0, 0.3, 0, 0.1);
+        reduce_add(&s, &y);
+    }
+    struct threshold_limits lim;
+    struct threshold_table t;
+    threshold_limits_default(&lim);
+    threshold_compute(&t, &s, &lim);
+    const struct threshold_row *y = find(&t, 0, "y.rec", THRESHOLD_QP, 0.20);
+    const struct threshold_row *g = find(&t, 1, NULL, THRESHOLD_QP, 0.20);
+    ok(y && y->c.status == THRESHOLD_AT_LOWEST && g && g->c.status == THRESHOLD_REACHED &&
+       !strcmp(g->record, "x.rec") && fabs(g->c.pga_gal - 75.0) < 1e-9 &&
+       strstr(g->note, "y.rec was over the limit at its lowest level, 100 gal") != NULL,
+       "governing 75 gal from x, its note naming y, over the limit from its lowest level ('%s')",
+       g ? g->note : "");
+    threshold_release(&t);
+    reduce_release(&s);
+}
+
 /* Stop-governed: the run at the first level reaching the limit struck the bump stop.
  * x crosses 0.2 at 50 gal (its 50 gal run has 3 impacts, those below none); y crosses
  * later at 75 gal, without impacts. Not monotonic above (0.25 at 50, 0.15 at 60): the
@@ -386,6 +413,7 @@ int main(void)
     test_stop_governed();
     test_derailed();
     test_missing_inside();
+    test_lowest_may_govern();
     test_limits();
     return tap_done();
 }
