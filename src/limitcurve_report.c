@@ -77,13 +77,16 @@ static void curve_label(const struct limitcurve *lc, const struct curve *c, char
 }
 
 /* Per curve one gnuplot index: period_s amplitude_gal displacement_mm; a frequency not
- * reached breaks the line (a blank line). *tmin, *tmax: the periods drawn. */
+ * reached breaks the line (a blank line). *tmin, *tmax: the periods drawn; lo, hi: the
+ * amplitudes' (0) and displacements' (1) range. */
 static int write_data(FILE *dat, const struct limitcurve *lc, struct curve *cv, size_t n,
-                      double *tmin, double *tmax)
+                      double *tmin, double *tmax, double lo[2], double hi[2])
 {
     int drawn = 0;
     *tmin = INFINITY;
     *tmax = 0;
+    lo[0] = lo[1] = INFINITY;
+    hi[0] = hi[1] = 0;
     for (size_t k = 0; k < n; k++) {
         int gap = 0;    /* one blank line between points only: two would end the index */
         for (size_t i = cv[k].first; i < cv[k].last; i++) {
@@ -97,6 +100,11 @@ static int write_data(FILE *dat, const struct limitcurve *lc, struct curve *cv, 
             gap = 0;
             *tmin = fmin(*tmin, p->period_s);
             *tmax = fmax(*tmax, p->period_s);
+            const double v[2] = {p->amplitude_gal, p->displacement_mm};
+            for (int c = 0; c < 2; c++) {
+                lo[c] = fmin(lo[c], v[c]);
+                hi[c] = fmax(hi[c], v[c]);
+            }
             fprintf(dat, "%.10g %.10g %.10g\n", p->period_s, p->amplitude_gal, p->displacement_mm);
             cv[k].drawn = 1;
         }
@@ -136,7 +144,7 @@ static void plot_panel(FILE *gp, const char *dat_path, const struct limitcurve *
 
 static void write_script(FILE *gp, const struct limitcurve_figure *f, const char *dat_path,
                          const struct limitcurve *lc, const struct curve *cv, size_t n,
-                         double tmin, double tmax)
+                         double tmin, double tmax, const double lo[2], const double hi[2])
 {
     fprintf(gp, "set terminal svg size %d,%d fixed enhanced font 'Sans,12' background rgb 'white'\n",
             LIMITCURVE_FIGURE_WIDTH_PX, LIMITCURVE_FIGURE_HEIGHT_PX);
@@ -150,9 +158,17 @@ static void write_script(FILE *gp, const struct limitcurve_figure *f, const char
           "set ylabel 'amplitude (gal)'\nset lmargin 10\nset rmargin 34\n", gp);
     fprintf(gp, "set xrange [%.6g:%.6g]\nset xtics (0.1, 0.2, 0.3, 0.5, 0.7, 1, 2, 3, 5, 10)\n",
             tmin / 1.25, tmax * 1.25);
-    plot_panel(gp, dat_path, lc, cv, n, 2, 1);
-    fputs("set ylabel 'displacement amplitude A/(2 pi f)^2 (mm)' noenhanced\n", gp);
-    plot_panel(gp, dat_path, lc, cv, n, 3, 0);
+    for (int c = 0; c < 2; c++) {
+        if (c == 1)
+            fputs("set ylabel 'displacement amplitude A/(2 pi f)^2 (mm)' noenhanced\n", gp);
+        /* a single value (one level, one frequency): a range around it, not gnuplot's
+         * "empty range" warning */
+        if (lo[c] == hi[c] && hi[c] > 0)
+            fprintf(gp, "set yrange [%.6g:%.6g]\n", lo[c] / 1.5, hi[c] * 1.5);
+        else
+            fputs("set autoscale y\n", gp);
+        plot_panel(gp, dat_path, lc, cv, n, 2 + c, c == 0);
+    }
     fputs("unset multiplot\n", gp);
 }
 
@@ -161,19 +177,19 @@ struct draw_ctx {
     const struct limitcurve *lc;
     struct curve *cv;
     size_t n;
-    double tmin, tmax;
+    double tmin, tmax, lo[2], hi[2];
 };
 
 static int draw_data(FILE *fp, void *ctx)
 {
     struct draw_ctx *d = ctx;
-    return write_data(fp, d->lc, d->cv, d->n, &d->tmin, &d->tmax);
+    return write_data(fp, d->lc, d->cv, d->n, &d->tmin, &d->tmax, d->lo, d->hi);
 }
 
 static void draw_script(FILE *fp, const char *dat_path, void *ctx)
 {
     struct draw_ctx *d = ctx;
-    write_script(fp, d->f, dat_path, d->lc, d->cv, d->n, d->tmin, d->tmax);
+    write_script(fp, d->f, dat_path, d->lc, d->cv, d->n, d->tmin, d->tmax, d->lo, d->hi);
 }
 
 int limitcurve_report_draw(struct limitcurve_figure *f, const char *out_dir,
@@ -191,7 +207,7 @@ int limitcurve_report_draw(struct limitcurve_figure *f, const char *out_dir,
     struct curve *cv = malloc(lc->count * sizeof *cv);
     if (!cv)
         return error_run("out of memory drawing the limit curves");
-    struct draw_ctx d = {f, lc, cv, find_curves(lc, cv), 0, 0};
+    struct draw_ctx d = {f, lc, cv, find_curves(lc, cv), 0, 0, {0, 0}, {0, 0}};
     struct plot_io io = {draw_data, draw_script, &d};
     int drawn = 0, rc = plot_draw(gnuplot, "limitcurve", &io, &drawn);
     free(cv);
