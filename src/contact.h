@@ -265,8 +265,8 @@ int contact_table_lookup_at(const struct contact_table *t, double ds_m, double d
 /* One wheel's last lookup_at, for contact_table_lookup_memo. A model asks again for the
  * same (ds, dphi, dz) where a wheel's pose has not changed: its event functions at the
  * state its forces were just evaluated at (a sample), and the finite-difference
- * Jacobian's columns of velocities, bristles and other bodies (39 % of the lookups of a
- * lumped 3D run at 300 km/h, 74 % on the FE track, 7.5 % of a 2D run). The geometry is
+ * Jacobian's columns of velocities, bristles and other bodies (29 % of the lookups of a
+ * lumped 3D run at 300 km/h, 56 % on the FE track, 7 % of a 2D run). The geometry is
  * a function of the lookup's arguments alone, so the copy is its bits. */
 struct contact_memo {
     int valid, rc;

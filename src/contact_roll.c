@@ -396,17 +396,6 @@ static void point_of(const struct roll_at *a, const struct stat_point *sp, struc
     pt->radius_m = r->radius_m - (-a->sin_dphi * uw + a->cos_dphi * zw);
 }
 
-/* The main point (the closer) and the second (the farther, faded by its ridge and the
- * flange-zone angle; sl_lo, sl_hi their slopes with derivatives, point_of); while the
- * ridge is low the main point is their C1 smooth minimum min(a, b) - q^2 / (4 k), q =
- * max(k - |a - b|, 0): one conformal patch whose point passes from one valley to the
- * other while their gaps differ by less than k, instead of jumping where they are
- * equal. Their gap difference changes by |tan a_hi - tan a_lo| per metre of lateral
- * shift, so k = CONTACT_MERGE_DS_M |tan a_hi - tan a_lo| psi spreads the passage over
- * that much lateral shift; psi = h / (h + CONTACT_MERGE_BIRTH_M) (1 - h /
- * CONTACT_RIDGE_M)^2, h the ridge's height above the second point, is 0 when a valley
- * is born or dies (h = 0, so the main point does not jump) and once the ridge is high
- * (two separate contacts). */
 /* The second point: hi faded by its ridge's height above it and by its angle's distance
  * from the flange zone's (choose's first part, all the overlap law's lookup needs). */
 static void second_of(const struct contact_point *hi, const struct stat_point *ridge, double zone_rad,
@@ -421,6 +410,17 @@ static void second_of(const struct contact_point *hi, const struct stat_point *r
     sec->dgap0_ddphi += df_r * dh[1];
 }
 
+/* The main point (the closer) and the second (the farther, faded by its ridge and the
+ * flange-zone angle; sl_lo, sl_hi their slopes with derivatives, point_of); while the
+ * ridge is low the main point is their C1 smooth minimum min(a, b) - q^2 / (4 k), q =
+ * max(k - |a - b|, 0): one conformal patch whose point passes from one valley to the
+ * other while their gaps differ by less than k, instead of jumping where they are
+ * equal. Their gap difference changes by |tan a_hi - tan a_lo| per metre of lateral
+ * shift, so k = CONTACT_MERGE_DS_M |tan a_hi - tan a_lo| psi spreads the passage over
+ * that much lateral shift; psi = h / (h + CONTACT_MERGE_BIRTH_M) (1 - h /
+ * CONTACT_RIDGE_M)^2, h the ridge's height above the second point, is 0 when a valley
+ * is born or dies (h = 0, so the main point does not jump) and once the ridge is high
+ * (two separate contacts). */
 static void choose(const struct contact_point *lo, const struct contact_point *hi, const double sl_lo[3],
                    const double sl_hi[3], const struct stat_point *ridge, double zone_rad,
                    struct contact_point *m, struct contact_point *sec)

@@ -526,32 +526,6 @@ static int group(int i)
     return MODEL3D_WHEELSET_0 + (dof - MODEL3D_VEHICLE_DOF) / (2 * MODEL3D_RAIL_DOF_PER_WHEEL);
 }
 
-/* Rows of body a's accelerations depend on the states of every body it is connected
- * to: car with both bogies, each bogie with its two wheelsets; each wheelset's contact
- * involves itself, the rails under it and their bristles (grouped with it); a
- * bristle's rate depends on its own group. dq/dt = v: the diagonal block. */
-void model3d_pattern(int *col_ptr, int *row_idx, int *nnz)
-{
-    static const int parent[MODEL3D_BODIES] = {-1, 0, 0, 1, 1, 2, 2};
-    int n = MODEL3D_NY, nq = MODEL3D_NQ, count = 0;
-    for (int col = 0; col < n; col++) {
-        col_ptr[col] = count;
-        int bc = group(col);
-        for (int row = 0; row < n; row++) {
-            int dep = row == col || (row < nq && col == row + nq);
-            int br = group(row);
-            if (row >= nq && row < 2 * nq)
-                dep |= br == bc || parent[br] == bc || parent[bc] == br;
-            else if (row >= 2 * nq)
-                dep |= br == bc;
-            if (dep)
-                row_idx[count++] = row;
-        }
-    }
-    col_ptr[n] = count;
-    *nnz = count;
-}
-
 /* A state's body: a vehicle body's position or velocity, or -1 for a rail DOF or a
  * bristle (which group with their wheelset, group()). */
 static int body_of(int i)
@@ -560,40 +534,46 @@ static int body_of(int i)
     return i < 2 * MODEL3D_NQ && dof < MODEL3D_VEHICLE_DOF ? dof / MODEL3D_DOF_PER_BODY : -1;
 }
 
-/* Of model3d_pattern's entries (same loops, same order), those of a vehicle body's
- * acceleration rows that only the group coupling puts there: a car or bogie row against
- * a rail or bristle column (a body's suspension forces read the bodies' own states), a
- * rail's against a vehicle body's other than its wheelset (the rail's forces are the
- * pads' and the contact's: its wheelset, its rails, its bristles). */
-void model3d_pattern_zeros(unsigned char *zero)
+/* Whether acceleration row 'row' really reads column 'col' (both in the group pattern):
+ * a car's or bogie's suspension forces read the bodies' own states (not the rails' or the
+ * bristles' grouped with a wheelset), a rail's forces its wheelset's group alone (the
+ * pads and the contact: not the bogie); a wheelset reads its group and its bogie. */
+static int reads(int row, int col)
+{
+    int vr = body_of(row);
+    if (vr >= 0)
+        return vr >= MODEL3D_WHEELSET_0 || body_of(col) >= 0;
+    return group(row) == group(col);
+}
+
+/* Rows of body a's accelerations depend on the states of every body it is connected
+ * to: car with both bogies, each bogie with its two wheelsets; each wheelset's contact
+ * involves itself, the rails under it and their bristles (grouped with it); a
+ * bristle's rate depends on its own group. dq/dt = v: the diagonal block. With zero,
+ * the entries the right-hand side never reads (reads()) are marked 1. */
+void model3d_pattern(int *col_ptr, int *row_idx, int *nnz, unsigned char *zero)
 {
     static const int parent[MODEL3D_BODIES] = {-1, 0, 0, 1, 1, 2, 2};
     int n = MODEL3D_NY, nq = MODEL3D_NQ, count = 0;
     for (int col = 0; col < n; col++) {
+        col_ptr[col] = count;
         int bc = group(col);
         for (int row = 0; row < n; row++) {
-            int dep = row == col || (row < nq && col == row + nq);
-            int br = group(row), in = dep;
-            if (row >= nq && row < 2 * nq)
-                in |= br == bc || parent[br] == bc || parent[bc] == br;
+            int exact = row == col || (row < nq && col == row + nq), dep = exact;
+            int br = group(row), accel = row >= nq && row < 2 * nq;
+            if (accel)
+                dep |= br == bc || parent[br] == bc || parent[bc] == br;
             else if (row >= 2 * nq)
-                in |= br == bc;
-            if (!in)
+                dep |= br == bc;
+            if (!dep)
                 continue;
-            if (row >= nq && row < 2 * nq && !dep) {
-                int vr = body_of(row), vc = body_of(col);
-                if (vr >= 0 && vr < MODEL3D_WHEELSET_0)
-                    dep = vc >= 0;                  /* car, bogie: bodies' states only */
-                else if (vr >= MODEL3D_WHEELSET_0)
-                    dep = 1;                        /* a wheelset: its group and its bogie */
-                else
-                    dep = br == bc;                 /* a rail: its wheelset's group alone */
-            } else if (!dep) {
-                dep = 1;                            /* a bristle: its group */
-            }
-            zero[count++] = (unsigned char)!dep;
+            if (zero)
+                zero[count] = (unsigned char)(accel && !exact && !reads(row, col));
+            row_idx[count++] = row;
         }
     }
+    col_ptr[n] = count;
+    *nnz = count;
 }
 
 /* atol (m) on displacements; angles atol / lever (car body ~1.5 m, bogie and wheelset

@@ -262,13 +262,12 @@ void model3d_events(const struct model3d *m, double t, const double *y, double g
 double model3d_stop_force(const struct model3d *m, int i, const double *y);
 /* Weight of the creep law at m->speed_m_s (0: bristles alone, 1: creep alone). */
 double model3d_creep_weight(const struct model3d *m);
-/* df/dy sparsity in CSC (diagonal included); row_idx holds MODEL3D_NY^2 entries. */
-void model3d_pattern(int *col_ptr, int *row_idx, int *nnz);
-/* Per entry of model3d_pattern's (in its order), 1 where the right-hand side does not
- * depend on the column at all: a bogie's accelerations on its wheelsets' rails and
- * bristles, a rail's on its wheelset's bogie (the pattern couples whole groups). The
- * finite-difference Jacobian leaves them out of its colouring (integrator.h, fd_zero). */
-void model3d_pattern_zeros(unsigned char *zero);
+/* df/dy sparsity in CSC (diagonal included); row_idx holds MODEL3D_NY^2 entries. zero
+ * (NULL: not asked), per entry: 1 where the right-hand side does not depend on the column
+ * at all, a bogie's accelerations on its wheelsets' rails and bristles, a rail's on its
+ * wheelset's bogie (the pattern couples whole groups); the finite-difference Jacobian
+ * leaves them out of its colouring (integrator.h, fd_zero). */
+void model3d_pattern(int *col_ptr, int *row_idx, int *nnz, unsigned char *zero);
 void model3d_scales(double atol, double *atol_vec, double *typical);
 const char *model3d_dof_name(int i);     /* e.g. "bogie_front_yaw_rad" */
 

@@ -289,7 +289,7 @@ int model3d_fe_pattern(const struct model3d *m, int **col_ptr, int **row_idx, in
         rc = error_run("out of memory");
         goto done;
     }
-    model3d_pattern(vcp, vri, &vnnz);
+    model3d_pattern(vcp, vri, &vnnz, NULL);
     for (int j = 0; j < MODEL3D_NY && rc >= 0; j++)
         for (int k = vcp[j]; k < vcp[j + 1] && rc >= 0; k++)
             rc = pair_add(&p, vri[k], j);

@@ -36,8 +36,7 @@ int model3d_fe_jac_init(struct model3d_fe_jac *J, const struct model3d *m, const
         model3d_fe_jac_release(J);
         return error_run("out of memory");
     }
-    model3d_pattern(J->vcp, J->vri, &J->vnnz);
-    model3d_pattern_zeros(J->vzero);
+    model3d_pattern(J->vcp, J->vri, &J->vnnz, J->vzero);
     memcpy(J->vtypical, typical, sizeof J->vtypical);
     if ((J->n_vcolours = integrator_cvode_colour(MODEL3D_NY, J->vcp, J->vri, J->vzero, J->vcolour)) < 0) {
         model3d_fe_jac_release(J);

@@ -19,7 +19,7 @@ struct model3d_fe_jac {
     const int *col_ptr, *row_idx;          /* the coupled pattern (model3d_fe_pattern) */
     int n, nnz;
     int vcp[MODEL3D_NY + 1], *vri, vnnz;   /* the vehicle's pattern */
-    unsigned char *vzero;                  /* its exact zeros (model3d_pattern_zeros) */
+    unsigned char *vzero;                  /* its exact zeros (model3d_pattern) */
     int vcolour[MODEL3D_NY], n_vcolours;
     double vtypical[MODEL3D_NY];
     double *jb;                            /* the vehicle's Jacobian, dense [row][col] */

@@ -502,8 +502,7 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
             rc = error_run("out of memory");
             goto done;
         }
-        model3d_pattern(col_ptr, row_idx, &nnz);
-        model3d_pattern_zeros(fd_zero);
+        model3d_pattern(col_ptr, row_idx, &nnz, fd_zero);
         model3d_scales(k->atol, atol, typical);
     }
     /* the rail sections RAIL_ATOL_FACTOR times (the FE track's own: model3d_fe_scales),

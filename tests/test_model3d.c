@@ -157,7 +157,7 @@ static int run(struct model3d *m, double *y, double t_end, struct series *s)
     static int col_ptr[MODEL3D_NY + 1], row_idx[MODEL3D_NY * MODEL3D_NY];
     double atol[MODEL3D_NY], typical[MODEL3D_NY];
     int nnz;
-    model3d_pattern(col_ptr, row_idx, &nnz);
+    model3d_pattern(col_ptr, row_idx, &nnz, NULL);
     model3d_scales(1e-9, atol, typical);
     struct integrator_system sys = {.n = MODEL3D_NY, .n_q = MODEL3D_NQ, .rhs = rhs,
                                     .col_ptr = col_ptr, .row_idx = row_idx, .nnz = nnz,
@@ -684,7 +684,7 @@ static int steady_push(double a_g, double t_end, const char *track, struct stick
     static int col_ptr[MODEL3D_NY + 1], row_idx[MODEL3D_NY * MODEL3D_NY];
     double atol[MODEL3D_NY], typical[MODEL3D_NY];
     int nnz;
-    model3d_pattern(col_ptr, row_idx, &nnz);
+    model3d_pattern(col_ptr, row_idx, &nnz, NULL);
     model3d_scales(1e-8, atol, typical);
     struct integrator_system sys = {.n = MODEL3D_NY, .n_q = MODEL3D_NQ, .rhs = rhs,
                                     .col_ptr = col_ptr, .row_idx = row_idx, .nnz = nnz,
@@ -794,7 +794,7 @@ static void test_superposition(void)
            b.max_unloading + c.max_unloading);
 }
 
-/* model3d_pattern_zeros marks only entries the right-hand side does not depend on: on the
+/* model3d_pattern's zeros mark only entries the right-hand side does not depend on: on the
  * lumped track at 300 km/h, every state moved off equilibrium (suspension, creep, the
  * bristles, the rails' pads all acting), each column perturbed alone leaves the marked
  * rows' values the same bits; and leaving the marked entries out colours the FD
@@ -815,8 +815,7 @@ static void test_pattern_zeros(void)
     for (int i = 0; i < MODEL3D_NY; i++)   /* a state off equilibrium, every DOF moved */
         y0[i] += (i < MODEL3D_NQ ? 2e-4 : i < 2 * MODEL3D_NQ ? 2e-3 : 1e-6) * sin(1.7 * i + 0.3);
     int nnz, marked = 0, moved = 0;
-    model3d_pattern(col_ptr, row_idx, &nnz);
-    model3d_pattern_zeros(zero);
+    model3d_pattern(col_ptr, row_idx, &nnz, zero);
     model3d_eval(&m, 0, y0, f0, NULL);
     for (int j = 0; j < MODEL3D_NY; j++) {
         memcpy(y, y0, sizeof y);

@@ -123,7 +123,7 @@ static int vertical_alone(const char *track, double a_g_z, struct loads *o)
     if (rc == 0) {
         m.ground_z = &rec;
         m.ground_z_factor = a_g_z * RQ_G_M_S2;     /* the sine's peak is 1 m/s^2 */
-        model3d_pattern(col_ptr, row_idx, &nnz);
+        model3d_pattern(col_ptr, row_idx, &nnz, NULL);
         model3d_scales(1e-8, atol, typical);     /* solver_3d.c's default on the vehicle */
         struct integrator_system sys = {.n = MODEL3D_NY, .n_q = MODEL3D_NQ, .rhs = rhs,
                                         .col_ptr = col_ptr, .row_idx = row_idx, .nnz = nnz,
