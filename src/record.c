@@ -357,6 +357,24 @@ static int manifest_reading(struct kvfile *kv, const char **format, const char *
     return RQ_OK;
 }
 
+/* The paper's cut [start_s, start_s + duration_s] lies within the data file: a cut past
+ * its end would run a shorter window than the manifest says, with no word of it (a job's
+ * own duration_s past the end runs on with the ground at rest, and the row says so). Half a
+ * step of slack for a cut given to the file's last printed time. */
+static int manifest_cut_within(const struct record *r, const struct kvfile *kv, const char *mpath)
+{
+    double end = record_duration_s(r);
+    const struct kv_entry *start = kvfile_find(kv, "start_s"), *cut = kvfile_find(kv, "duration_s");
+    if (start && !(r->cut_start_s < end))
+        return error_input(mpath, start->line, "start_s = %g s is past the record's end (%g s)",
+                           r->cut_start_s, end);
+    if (cut && r->cut_start_s + r->cut_s > end + 0.5 * r->dt_s)
+        return error_input(mpath, cut->line,
+                           "duration_s = %g s from %g s runs past the record's end (%g s): the "
+                           "cut can hold at most %g s", r->cut_s, r->cut_start_s, end, end - r->cut_start_s);
+    return RQ_OK;
+}
+
 static int load_manifest(struct record *r, const char *mpath, const struct record_options *opt)
 {
     struct kvfile kv = {0};
@@ -385,6 +403,8 @@ static int load_manifest(struct record *r, const char *mpath, const struct recor
         goto fail;
     }
     rc = load_data(r, found, format, units, units_from, dt, dt_from);
+    if (rc == RQ_OK)
+        rc = manifest_cut_within(r, &kv, mpath);
 fail:
     free(found);
     free(mdir);
@@ -504,14 +524,8 @@ int record_load(struct record *r, const char *spec, const struct record_options 
                          RECORD_MAX_DURATION_S);
     if (rc < 0)
         goto fail;
-    if (opt->use_cut && r->cut_start_s > 0) {
-        if (!(r->cut_start_s < record_duration_s(r))) {
-            rc = error_input(r->manifest, 0, "start_s = %g s is past the record's end (%g s)",
-                             r->cut_start_s, record_duration_s(r));
-            goto fail;
-        }
+    if (opt->use_cut && r->cut_start_s > 0)   /* within the record (manifest_cut_within) */
         drop_before(r, r->cut_start_s);
-    }
     trim(r, opt->trim_s > 0 ? opt->trim_s : opt->use_cut ? r->cut_s : 0);
     baseline(r, opt->baseline);
     free(found);

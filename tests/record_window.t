@@ -69,7 +69,20 @@ check "... with the job's duration_s = 0.8 the row names both: the manifest's st
 printf 'file = w.dat\nunits = g\nstart_s = 12\n' >past.rec
 rq solve "$@" model=2d record=past.rec pga_g=0.05 >/dev/null 2>e
 check "start_s past the record's end is bad input (exit 2) naming the manifest" \
-    sh -c "[ $? -eq 2 ] && grep -q 'past.rec.*start_s = 12' e"
+    sh -c "[ $? -eq 2 ] && grep -q 'past.rec:3: error: start_s = 12' e"
+# a cut that runs past the file's end would run a shorter window than the manifest says
+printf 'file = w.dat\nunits = g\nstart_s = 7.5\nduration_s = 5\n' >over.rec
+rq solve "$@" model=2d record=over.rec pga_g=0.05 >over.csv 2>e
+check "a cut from 7.5 s for 5 s of a 10 s file is bad input (exit 2) at its duration_s line" \
+    sh -c "[ $? -eq 2 ] && grep -q 'over.rec:4: error: duration_s = 5 s from 7.5 s runs past the record.s end (10 s)' e"
+check "... before any work: no row" [ ! -s over.csv ]
+printf 'file = w.dat\nunits = g\nduration_s = 12\n' >long.rec
+rq record info long.rec >/dev/null 2>e
+check "a 12 s cut of the 10 s file: record info refuses it too (exit 2)" \
+    sh -c "[ $? -eq 2 ] && grep -q 'long.rec:3: error: duration_s = 12 s' e"
+printf 'file = w.dat\nunits = g\nduration_s = 10\n' >exact.rec
+rq solve "$@" model=2d record=exact.rec pga_g=0.05 duration_s=0.5 >x.csv 2>e
+check "a cut to the file's last sample (10 s) is the whole file: the job runs" [ $? -eq 0 ]
 
 if [ -n "$RQ_SHARED" ]; then
     rq solve "$@" model=2d record="$RQ_TOP/records/chichi-1999-chy101-e.rec" pga_g=0.05 >cc.csv 2>e
