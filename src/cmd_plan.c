@@ -25,6 +25,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,6 +54,7 @@ struct plan {
     char **models;              /* model_signature of the models checked (check_model) */
     size_t n_models, models_alloc;
     char **motions;             /* the motions read (check_motion): record, duration, vertical */
+    double *motion_s;           /* ... and their seconds of motion, [n_motions] */
     size_t n_motions, motions_alloc;
     char stage[QUEUE_PATH_MAX]; /* jobs/NAME/plan.tmp.XXXXXX: the new job files, until all are written */
     int have_stage;
@@ -101,27 +103,37 @@ static int check_model(struct plan *p, struct job *j)
 }
 
 /* The job's ground motion read as the run reads it (solver_check_motion) unless a grid
- * point before it reads the same: its record, window and vertical component. */
-static int check_motion(struct plan *p, struct job *j)
+ * point before it reads the same: its record, window and vertical component; *motion_s
+ * its seconds of motion. */
+static int check_motion(struct plan *p, struct job *j, double *motion_s)
 {
     const struct kv_entry *vertical = kvfile_find(&j->keys, "vertical");
     char sig[9000];
     int n = snprintf(sig, sizeof sig, "%s\n%.17g\n%s", j->record ? j->record : "", j->duration_s,
                      vertical ? vertical->value : "");
     if (n < 0 || (size_t)n >= sizeof sig)
-        return solver_check_motion(j);
+        return solver_check_motion(j, motion_s);
     size_t i = 0;
     while (i < p->n_motions && strcmp(p->motions[i], sig))
         i++;
-    if (i < p->n_motions)
+    if (i < p->n_motions) {
+        *motion_s = p->motion_s[i];
         return RQ_OK;
-    int rc = solver_check_motion(j);
-    return rc < 0 ? rc : strlist_push(&p->motions, &p->n_motions, &p->motions_alloc, sig);
+    }
+    int rc = solver_check_motion(j, motion_s);
+    if (rc < 0 || (rc = strlist_push(&p->motions, &p->n_motions, &p->motions_alloc, sig)) < 0)
+        return rc;
+    double *grown = realloc(p->motion_s, p->motions_alloc * sizeof *grown);
+    if (!grown)
+        return error_run("out of memory");
+    p->motion_s = grown;
+    p->motion_s[p->n_motions - 1] = *motion_s;
+    return RQ_OK;
 }
 
 /* A grid point checked as 'solve' would check it — its common keys, every key of its
  * model known (a misspelt solver.KEY names the campaign's line), its params files'
- * values (check_model) — and its ID. The job takes kv over. */
+ * values (check_model), its motion (check_motion) and the run's limits — and its ID. The job takes kv over. */
 static int check_job(struct plan *p, struct kvfile *kv, char *id)
 {
     struct job j;
@@ -130,8 +142,11 @@ static int check_job(struct plan *p, struct kvfile *kv, char *id)
         rc = solver_check_keys(&j);
     if (rc == RQ_OK)
         rc = check_model(p, &j);
+    double motion_s = NAN;
     if (rc == RQ_OK)
-        rc = check_motion(p, &j);
+        rc = check_motion(p, &j, &motion_s);
+    if (rc == RQ_OK)
+        rc = solver_check_limits(&j, motion_s);
     if (rc == RQ_OK)
         memcpy(id, j.id, 17);
     job_release(&j);
@@ -488,6 +503,7 @@ int cmd_plan(int argc, char **argv)
     for (size_t i = 0; i < p.n_motions; i++)
         free(p.motions[i]);
     free(p.motions);
+    free(p.motion_s);
     ladder_plan_release(&p.ladder);
     journal_summary_release(&p.js);
     if (p.have_queue)

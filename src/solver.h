@@ -78,8 +78,17 @@ int solver_check_params_2d(struct job *job);
 /* The job's ground motion read as the run reads it (the horizontal record, cut to its
  * window, and a vertical record when the job gives one), nothing run: a data file that
  * is missing or has a bad line is bad input at its FILE:LINE. plan calls it once per
- * motion a campaign's grid reads (cmd_plan.c). */
-int solver_check_motion(struct job *job);
+ * motion a campaign's grid reads (cmd_plan.c). *motion_s: the window's seconds of motion
+ * (NAN without a record). */
+int solver_check_motion(struct job *job, double *motion_s);
+/* The job's run within the limits of solver_keys_limits (tolerances, sample, history and
+ * Zhai steps, the run's length from its duration_s, else the motion's motion_s (NAN for
+ * none: solver_check_motion's) and tail_s, else a State B run's track), nothing run: plan
+ * calls it for every grid point, so a job the run would refuse is refused at the
+ * campaign's line. */
+int solver_check_limits(struct job *job, double motion_s);
+int solver_check_limits_2d(struct job *job, double motion_s);
+int solver_check_limits_3d(struct job *job, double motion_s);
 int solver_check_params_3d(struct job *job);
 int solver_read_keys_2d(struct job *job);
 int solver_read_keys_3d(struct job *job);

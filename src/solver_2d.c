@@ -349,6 +349,25 @@ static int load_model(const struct job *job, const struct keys2d *k, struct kvfi
     return rc;
 }
 
+/* The run's limits (solver.h): t_end from the job's duration_s, else the motion and tail_s. */
+static struct solver_limits limits_of(const struct job *job, const struct keys2d *k, double motion_s,
+                                      int history)
+{
+    double t_end = isnan(job->duration_s) ? motion_s + k->tail_s : job->duration_s;
+    return (struct solver_limits){k->integrator, k->rtol, k->atol, k->dt_s, k->sample_dt_s,
+                                  k->history_dt_s, t_end, history};
+}
+
+int solver_check_limits_2d(struct job *job, double motion_s)
+{
+    struct keys2d k;
+    int rc = read_keys(job, &k);
+    if (rc < 0)
+        return rc;
+    struct solver_limits lim = limits_of(job, &k, motion_s, 0);
+    return solver_keys_limits(&job->keys, &lim);
+}
+
 int solver_check_params_2d(struct job *job)
 {
     struct keys2d k;
@@ -377,9 +396,8 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
         (rc = solver_keys_vertical(job, &rec, &vrec, &r.model.ground_z,
                                    &r.model.ground_z_factor)) < 0)
         goto done;
-    double t_end = isnan(job->duration_s) ? record_duration_s(&rec) + k.tail_s : job->duration_s;
-    struct solver_limits lim = {k.integrator, k.rtol, k.atol, k.dt_s, k.sample_dt_s, k.history_dt_s,
-                                t_end, history_path != NULL};
+    struct solver_limits lim = limits_of(job, &k, record_duration_s(&rec), history_path != NULL);
+    double t_end = lim.t_end_s;
     if ((rc = solver_keys_limits(&job->keys, &lim)) < 0)
         goto done;
     if ((rc = model2d_static_solve(&r.model, y, NULL)) < 0)

@@ -619,6 +619,28 @@ static int load_model(const struct job *job, const struct keys3d *k, struct kvfi
     return rc;
 }
 
+/* The run's limits (solver.h): t_end from the job's duration_s, else the motion's, else
+ * (State B) the track's length at the speed. */
+static struct solver_limits limits_of(const struct job *job, const struct keys3d *k, double motion_s,
+                                      int history)
+{
+    double t_end = !isnan(job->duration_s) ? job->duration_s
+                   : k->earthquake         ? motion_s
+                                           : k->track_length_m / (job->speed_kmh / 3.6);
+    return (struct solver_limits){k->integrator, k->rtol, k->atol, k->dt_s, k->sample_dt_s,
+                                  k->history_dt_s, t_end, history};
+}
+
+int solver_check_limits_3d(struct job *job, double motion_s)
+{
+    struct keys3d k;
+    int rc = read_keys(job, &k);
+    if (rc < 0)
+        return rc;
+    struct solver_limits lim = limits_of(job, &k, motion_s, 0);
+    return solver_keys_limits(&job->keys, &lim);
+}
+
 int solver_check_params_3d(struct job *job)
 {
     struct keys3d k;
@@ -659,11 +681,8 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
                                                     &r->model.ground_z_factor)) < 0))
         goto done;
     double v = job->speed_kmh / 3.6;
-    double t_end = !isnan(job->duration_s) ? job->duration_s
-                   : k.earthquake          ? record_duration_s(&rec)
-                                           : k.track_length_m / v;
-    struct solver_limits lim = {k.integrator, k.rtol, k.atol, k.dt_s, k.sample_dt_s, k.history_dt_s,
-                                t_end, history_path != NULL};
+    struct solver_limits lim = limits_of(job, &k, record_duration_s(&rec), history_path != NULL);
+    double t_end = lim.t_end_s;
     if ((rc = solver_keys_limits(&job->keys, &lim)) < 0)
         goto done;
     r->model.speed_m_s = v;

@@ -142,6 +142,13 @@ int solver_check_keys(struct job *job)
     return rc < 0 ? rc : kvfile_check_unused(&job->keys);
 }
 
+int solver_check_limits(struct job *job, double motion_s)
+{
+    return !strcmp(job->model, "2d")   ? solver_check_limits_2d(job, motion_s)
+           : !strcmp(job->model, "3d") ? solver_check_limits_3d(job, motion_s)
+                                       : RQ_OK;
+}
+
 int solver_check_params(struct job *job)
 {
     return !strcmp(job->model, "2d")   ? solver_check_params_2d(job)
@@ -149,17 +156,20 @@ int solver_check_params(struct job *job)
                                        : RQ_OK;
 }
 
-int solver_check_motion(struct job *job)
+int solver_check_motion(struct job *job, double *motion_s)
 {
     struct record rec = {0}, vrec = {0};
     struct record_options ropt = {.trim_s = job->duration_s, .use_cut = 1};
     const struct record *src;
     double factor;
+    *motion_s = NAN;
     if (strcmp(job->model, "2d") && strcmp(job->model, "3d"))
         return RQ_OK;   /* model=test reads no motion */
     int rc = job->record ? record_load(&rec, job->record, &ropt) : RQ_OK;
-    if (rc == RQ_OK && job->record)
+    if (rc == RQ_OK && job->record) {
+        *motion_s = record_duration_s(&rec);
         rc = solver_keys_vertical(job, &rec, &vrec, &src, &factor);
+    }
     record_release(&vrec);
     record_release(&rec);
     return rc;

@@ -125,6 +125,20 @@ check "... a data file with a bad line at that line" \
     plan_refused badrec 'model = 2d\nrecords = bad.rec\npga_g = 0.01\n' "bad.txt:3: .*'abc' is not a finite number"
 check "... and a vertical record's missing data file too" \
     plan_refused vgone 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.vertical = gone.rec\n' "^gone.rec:1: .*not found"
+# the run's limits (solver_keys_limits) hold at plan: a job the run would refuse is
+# refused at the campaign's line, nothing queued
+check "a sample step out of range fails plan (exit 2) at the campaign's line" \
+    plan_refused sdt 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nduration_s = 1\nsolver.sample_dt_s = 0.5\n' \
+    "^jobs/sdt.campaign:5: .*sample_dt_s = 0.5 s is outside"
+check "... an rtol out of range on one value of a solver axis" \
+    plan_refused rt 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.rtol = 1e-6, 1\n' \
+    "^jobs/rt.campaign:4: .*rtol = 1 is outside"
+check "... a tail_s that makes the run longer than an hour (the motion counted)" \
+    plan_refused tail 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.tail_s = 3600\n' \
+    "^jobs/tail.campaign:4: .*a run of 360[0-9.]* s is over the limit"
+check "... and a 3D job's history step" \
+    plan_refused h3 'model = 3d\nstates = C\nrecords = sine:5:2\npga_g = 0.01\nduration_s = 1\nsolver.history_dt_s = 2\n' \
+    "^jobs/h3.campaign:6: .*history_dt_s = 2 s is outside"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
