@@ -389,6 +389,15 @@ static int read_keys(struct job *job, struct keys3d *k)
         return error_input(kv->path, 0, "model 3d needs speed_kmh >= 0");
     if (k->earthquake && !job->record)
         return error_input(kv->path, 0, "state %s on model 3d needs a record", state);
+    /* State B is the irregular track alone: a motion given would be ignored, yet enter the
+     * job's ID and its row as if it had run */
+    static const char *const motion_keys[] = {"record", "pga_g", "pga_gal", "vertical", "vertical_ratio"};
+    for (size_t i = 0; !k->earthquake && i < sizeof motion_keys / sizeof motion_keys[0]; i++) {
+        const struct kv_entry *e = kvfile_find(kv, motion_keys[i]);
+        if (e)
+            return error_input(kv->path, e->line, "%s: state B on model 3d is the irregular track "
+                               "without the earthquake (no record, PGA or vertical motion)", motion_keys[i]);
+    }
     const struct record *src = NULL;
     double factor = 0;
     if ((rc = solver_keys_vertical(job, NULL, NULL, &src, &factor)) < 0)

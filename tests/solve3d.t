@@ -110,4 +110,10 @@ rq solve --history "$h" model=3d track=fe state=C record=sine:5:2 pga_g=0.05 dur
 z=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "rail_w1l_z_m") c = i } NR == 2 { print $c }' "$h")
 check "FE history: the rail under wheel 1 left deflects by 0.1-1 mm at rest ($z m)" \
     awk -v z="$z" 'BEGIN { exit !(z < -1e-4 && z > -1e-3) }'
+# State B is the track alone: a record, PGA or vertical motion given to it would be ignored
+rq solve model=3d state=B speed_kmh=300 seed=1 duration_s=0.2 record=sine:5:2 pga_g=0.1 >"$RQ_TMP/bq.csv" 2>"$RQ_TMP/err"
+check "state B with a record is bad input (exit 2) naming the key, before any work" \
+    sh -c "[ $? -eq 2 ] && grep -q '^command line: error: record: state B' '$RQ_TMP/err' && [ ! -s '$RQ_TMP/bq.csv' ]"
+rq solve model=3d state=B speed_kmh=300 seed=1 duration_s=0.2 vertical_ratio=0.5 >/dev/null 2>"$RQ_TMP/err"
+check "... and with a vertical_ratio" sh -c "[ $? -eq 2 ] && grep -q 'vertical_ratio: state B' '$RQ_TMP/err'"
 done_testing
