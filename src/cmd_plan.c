@@ -85,6 +85,29 @@ static char *model_signature(const struct kvfile *kv)
     return sig;
 }
 
+/* After bad input in params file 'params': if the campaign derived it (jobs/NAME/params/,
+ * held, never written), the vary lines that made it, so the error points at what the
+ * user wrote: a oat file's variation by its name, else every variation. */
+static void name_variations(const struct plan *p, const char *params)
+{
+    char dir[600];
+    snprintf(dir, sizeof dir, "jobs/%s/params/", p->c.name);
+    if (!params || strncmp(params, dir, strlen(dir)))
+        return;
+    const struct variation_set *vs = &p->c.vary;
+    size_t named = 0;
+    for (int pass = 0; pass < 2 && !named; pass++)
+        for (size_t i = 0; i < vs->count; i++) {
+            char tag[300];
+            snprintf(tag, sizeof tag, ".%s=", vs->v[i].name);
+            if (pass || strstr(params + strlen(dir), tag)) {
+                error_input(p->c.path, vs->v[i].line, "vary.%s = %s, %s derives that file (not written)",
+                            vs->v[i].name, vs->v[i].low, vs->v[i].high);
+                named++;
+            }
+        }
+}
+
 /* The job's model built from its params files (solver_check_params) unless a grid point
  * before it builds the same one. */
 static int check_model(struct plan *p, struct job *j)
@@ -96,6 +119,8 @@ static int check_model(struct plan *p, struct job *j)
     while (i < p->n_models && strcmp(p->models[i], sig))
         i++;
     int rc = i < p->n_models ? RQ_OK : solver_check_params(j);
+    if (rc == RQ_ERR_INPUT)
+        name_variations(p, j->params);
     if (rc == RQ_OK && i == p->n_models)
         rc = strlist_push(&p->models, &p->n_models, &p->models_alloc, sig);
     free(sig);
@@ -421,8 +446,8 @@ static int plan_run(struct plan *p, const char *path, int dry_run, int prune)
     p->ids = calloc(p->c.n_jobs ? p->c.n_jobs : 1, sizeof *p->ids);
     if (!p->ids)
         return error_run("out of memory");
-    if ((rc = compute_ids(p)) < 0)
-        return rc;
+    if ((rc = compute_ids(p)) < 0 || (!dry_run && (rc = textfile_flush_held()) < 0))
+        return rc;   /* (a real plan writes the derived files once every grid point holds) */
     char probe[QUEUE_PATH_MAX];
     snprintf(probe, sizeof probe, "jobs/%s/queue", p->c.name);
     if (!dry_run || access(probe, F_OK) == 0) {
@@ -489,8 +514,8 @@ int cmd_plan(int argc, char **argv)
     memset(&p, 0, sizeof p);
     char path[PROJECT_PATH_MAX];
     rc = project_enter_campaign(c.args[0], path, sizeof path);
-    if (rc == RQ_OK && dry_run)
-        textfile_hold_writes();   /* what the campaign derives stays in memory */
+    if (rc == RQ_OK)
+        textfile_hold_writes();   /* what the campaign derives stays in memory until checked */
     if (rc == RQ_OK)
         rc = plan_run(&p, path, dry_run, prune);
     textfile_release_held();

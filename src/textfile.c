@@ -42,6 +42,34 @@ void textfile_release_held(void)
     holding = 0;
 }
 
+/* mkdir -p of the directory that holds path (relative or absolute). */
+static int make_parents(const char *path)
+{
+    char dir[4096];
+    size_t n = strlen(path);
+    if (n >= sizeof dir)
+        return error_run("path too long: %s", path);
+    memcpy(dir, path, n + 1);
+    for (char *slash = strchr(dir + 1, '/'); slash; slash = strchr(slash + 1, '/')) {
+        *slash = '\0';
+        if (mkdir(dir, 0755) != 0 && errno != EEXIST)
+            return error_run("cannot create %s: %s", dir, strerror(errno));
+        *slash = '/';
+    }
+    return RQ_OK;
+}
+
+int textfile_flush_held(void)
+{
+    int rc = RQ_OK;
+    holding = 0;
+    for (size_t i = 0; i < n_held && rc == RQ_OK; i++)
+        if ((rc = make_parents(held[i].path)) == RQ_OK)
+            rc = textfile_write_atomic(held[i].path, held[i].text, held[i].len);
+    textfile_release_held();
+    return rc;
+}
+
 static struct held_file *held_find(const char *path)
 {
     for (size_t i = 0; i < n_held; i++)

@@ -40,14 +40,18 @@ void textfile_abort(struct textfile_out *out);
 int textfile_write_atomic(const char *path, const void *data, size_t len);
 /* fsync the directory that holds path. */
 int textfile_sync_dir(const char *path);
-/* Writes held in memory (plan --dry-run, which writes nothing): after textfile_hold_writes,
- * textfile_write_atomic keeps each file's bytes in this process instead of the disk and
- * textfile_read gives them back by the same path, so what a plan derives (a sensitivity
- * campaign's params files, read back for the jobs' IDs and models) is checked without a
- * file created; textfile_holding says whether they are held, textfile_release_held
- * drops them and writes go to the disk again. */
+/* Writes held in memory (plan, until its grid is checked; --dry-run writes nothing):
+ * after textfile_hold_writes, textfile_write_atomic keeps each file's bytes in this
+ * process instead of the disk and textfile_read gives them back by the same path, so
+ * what a plan derives (a sensitivity campaign's params files, read back for the jobs'
+ * IDs and models) is checked without a file created; textfile_holding says whether they
+ * are held, textfile_release_held drops them and writes go to the disk again. */
 void textfile_hold_writes(void);
 int textfile_holding(void);
 void textfile_release_held(void);
+/* The held files written to the disk in the order first held (their directories
+ * created), then released: plan holds what a campaign derives until every grid point is
+ * checked, so bad input leaves nothing behind. */
+int textfile_flush_held(void);
 
 #endif

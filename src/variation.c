@@ -176,6 +176,11 @@ static int resolve(const struct variation *v, const char *spec, const char *base
         snprintf(out, size, "%.10g", b * x);
     } else if (number_of(spec, &x)) {
         snprintf(out, size, "%.10g", x);
+    } else if (number_of(base_value, &b)) {
+        /* a word for a number (xfoo, 12O0): the model would refuse it in a derived file
+         * that is never written, so it is refused here, at the campaign's line */
+        return error_input(file, v->line, "vary.%s = %s: neither a number nor a factor xF (%s "
+                           "has %s)", v->name, spec, base, base_value);
     } else {
         snprintf(out, size, "%s", spec);
     }

@@ -118,4 +118,13 @@ check "vary.NAME with one value: exit 2, FILE:LINE" bad 'vary.bump_stop_clearanc
 check "a bad factor: exit 2, FILE:LINE" bad 'vary.bump_stop_clearance_m = x0, x2'
 check "vary_samples without lhs: exit 2, FILE:LINE" bad 'vary_samples = 4'
 check "an unknown vary_mode: exit 2, FILE:LINE" bad 'vary_mode = sobol'
+check "a word for a number (xfoo): exit 2, FILE:LINE" bad 'vary.bump_stop_clearance_m = x0.5, xfoo'
+check "... at the vary line, saying why" grep -q 'jobs/b.campaign:6: error: vary.bump_stop_clearance_m = xfoo: neither a number' b.err
+# a value the model refuses (a negative mass, a misspelt word) fails in the derived file,
+# which plan names with the vary line that made it, and writes nothing of the campaign
+printf 'name = neg\nmodel = 2d\nparams = models/crh-2d.params\nrecords = sine:5:1\npga_g = 0.05\nvary.car_body_mass_kg = -1, 2\n' >jobs/neg.campaign
+rq plan jobs/neg.campaign >/dev/null 2>neg.err
+check "a negative mass: exit 2, the derived file's line and the campaign's vary line" \
+    sh -c "[ $? -eq 2 ] && grep -q 'car_body_mass_kg = -1 must be > 0' neg.err && grep -q '^jobs/neg.campaign:6: error: vary.car_body_mass_kg' neg.err"
+check "... and nothing of it on disk (no jobs/neg: no derived files, no variations.csv)" [ ! -e jobs/neg ]
 done_testing
