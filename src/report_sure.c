@@ -241,14 +241,20 @@ static void crossings_table(FILE *fp, const struct threshold_table *t,
 static void group_sentence(FILE *fp, const struct fragility_row *r, double p)
 {
     fputs("<p class=\"verdict\">", fp);
+    const char *s = r->motions == 1 ? "" : "s";
+    if (r->fit.status != FRAGILITY_OK && isnan(r->min_over_motions)) {
+        fprintf(fp, "No fragility could be fitted (%zu motion%s, none reaching %s %g at the levels "
+                    "run): no threshold.</p>\n", r->motions, s, threshold_index_name(r->index), r->limit);
+        return;
+    }
     if (r->fit.status != FRAGILITY_OK) {
-        fprintf(fp, "No fragility could be fitted (%zu motions, %zu reaching): the threshold is "
-                    "the minimum over the motions alone, %.1f gal.</p>\n", r->motions, r->reached,
+        fprintf(fp, "No fragility could be fitted (%zu motion%s, %zu reaching): the threshold is "
+                    "the minimum over the motions alone, %.1f gal.</p>\n", r->motions, s, r->reached,
                 r->min_over_motions);
         return;
     }
-    fprintf(fp, "Read as a fragility, the PGA at which %g %% of motions reach %s 0.20 is "
-                "<b>%.1f gal</b>", 100 * p, threshold_index_name(r->index), r->im_at_p);
+    fprintf(fp, "Read as a fragility, the PGA at which %g %% of motions reach %s %g is "
+                "<b>%.1f gal</b>", 100 * p, threshold_index_name(r->index), r->limit, r->im_at_p);
     if (!isnan(r->im_at_p_lo))
         fprintf(fp, " (95 %% band %.1f \xe2\x80\x93 %.1f gal over %d resamples of the motions)",
                 r->im_at_p_lo, r->im_at_p_hi, r->boot_ok);

@@ -79,4 +79,11 @@ if [ "$have_gnuplot" = 1 ]; then
 else
     ok "# SKIP gnuplot not installed: the figures are not checked"
 fi
+# No motion reaches the limit: the fragility sentence says so (it printed 'nan gal')
+levels none records/kobe-1995-kjma-kjm000.rec 0.001
+rq reduce none >/dev/null 2>&1
+check "reduce none (max Q/P 0.098 at the top level): exit 0" [ $? -eq 0 ]
+check "... the report says no motion reaches the limit: no threshold" \
+    grep -q 'No fragility could be fitted (1 motion, none reaching max_qp 0.2 at the levels run): no threshold.' results/none/report.html
+check "... and prints no NaN anywhere" sh -c "! grep -qi 'nan gal\|>nan<\| nan ' results/none/report.html"
 done_testing
