@@ -5,6 +5,7 @@
 #include "job.h"
 #include "peaks.h"
 #include "solver.h"
+#include "textfile.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -82,6 +83,11 @@ int cmd_solve(int argc, char **argv)
     peaks.duration_s = job.duration_s;
     /* every key known before any work: a misspelt one is not found after the run */
     if ((rc = solver_check_keys(&job)) < 0)
+        goto done;
+    /* where the row goes, before any work: a missing or read-only directory fails now,
+     * not after the run (the row itself is written to a temporary name when it is done) */
+    if ((out_path && (rc = textfile_check_writable(out_path)) < 0) ||
+        (history && (rc = textfile_check_writable(history)) < 0))
         goto done;
     double t0 = cpu_seconds();
     if (!strcmp(job.model, "2d"))

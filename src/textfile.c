@@ -309,6 +309,24 @@ void textfile_abort(struct textfile_out *out)
     memset(out, 0, sizeof *out);
 }
 
+int textfile_check_writable(const char *path)
+{
+    char *copy = strdup(path);
+    if (!copy)
+        return error_run("out of memory");
+    const char *dir = dirname(copy);
+    struct stat st;
+    int rc = RQ_OK;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+        rc = error_run("cannot write %s: %s is not a directory", path, dir);
+    else if (access(dir, W_OK | X_OK) != 0)
+        rc = error_run("cannot write %s: %s: %s", path, dir, strerror(errno));
+    else if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        rc = error_run("cannot write %s: it is a directory", path);
+    free(copy);
+    return rc;
+}
+
 int textfile_write_atomic(const char *path, const void *data, size_t len)
 {
     if (holding)

@@ -38,6 +38,10 @@ int textfile_commit(struct textfile_out *out);
 void textfile_abort(struct textfile_out *out);
 /* Write len bytes to path atomically (open + write + commit). */
 int textfile_write_atomic(const char *path, const void *data, size_t len);
+/* path can be written by textfile_open: its directory exists and takes new files, and
+ * path is not a directory; else RQ_ERR_RUN, named. (A check before long work: the write
+ * itself still goes to a temporary name.) */
+int textfile_check_writable(const char *path);
 /* fsync the directory that holds path. */
 int textfile_sync_dir(const char *path);
 /* Writes held in memory (plan, until its grid is checked; --dry-run writes nothing):
