@@ -8,8 +8,9 @@
  * - Works in the campaign's project directory (project.h), wherever it is started:
  *   job files, records, params and the results directory ($RAILQUAKE_RESULTS/NAME/jobs,
  *   default results/NAME/jobs) are relative to it, as for 'run'.
- * - --index K takes the job ID on line K (0-based) of FILE (default DIR/array.list,
- *   one ID per line), so a task can pass $SLURM_ARRAY_TASK_ID.
+ * - --index K takes the job ID on line K (0-based) of FILE (default DIR/slurm/index,
+ *   the task index 'submit' writes, one ID per line), so a task can pass its global
+ *   index.
  * - Claiming is the queue protocol (queue.h): lock logs/ID.log, then rename the job
  *   file from pending/ (or failed/, an orphan in running/, done/ without its result)
  *   to running/. The worker never takes the campaign lock, so it runs beside a local
@@ -43,7 +44,8 @@ static const char worker_usage[] =
     "\n"
     "Claims one queued job and runs it as 'railquake run' would (used by Slurm array\n"
     "tasks). --index K reads the job ID from line K (0-based) of FILE (default\n"
-    "DIR/array.list). Exit: 0 done, already done or running elsewhere; 1 failed or\n"
+    "DIR/slurm/index, the task index submit writes). Exit: 0 done, already done or\n"
+    "running elsewhere; 1 failed or\n"
     "interrupted; 2 bad usage or no such job.\n";
 
 struct single {
@@ -68,7 +70,7 @@ static int id_from_list(const struct queue *q, const char *list, long k, char *i
     char path[QUEUE_PATH_MAX], *text = NULL;
     size_t len = 0;
     if (!list)
-        list = queue_file(q, "array.list", path);
+        list = queue_file(q, "slurm/index", path);   /* submit's task index */
     int rc = textfile_read(list, &text, &len, (size_t)64 << 20);
     if (rc < 0)
         return rc;

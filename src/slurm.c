@@ -272,8 +272,9 @@ int slurm_script(FILE *out, const struct slurm_opts *o, const struct slurm_plan 
             "# Written by 'railquake submit --slurm'. Task t runs job ids[t] with\n"
             "# 'railquake worker', which claims it from the queue by rename + flock: a task\n"
             "# whose job is done or running elsewhere exits 0 at once, so a task run twice\n"
-            "# is harmless. Task t is line %ld*%ld+t (from 0) of %s/slurm/index.\n",
-            o->name, b->ntasks, b->ntasks == 1 ? "" : "s", k + 1, plan->nbatch, b->batch, plan->max_array, o->queue);
+            "# is harmless. Task t is line %ld+t (from 0) of %s/slurm/index.\n",
+            o->name, b->ntasks, b->ntasks == 1 ? "" : "s", k + 1, plan->nbatch, b->batch * plan->max_array,
+            o->queue);
     fprintf(out, "#SBATCH --job-name=rq-%s\n", o->name);
     fprintf(out, "#SBATCH --array=%s\n", spec);
     if (o->partition)

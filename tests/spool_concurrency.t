@@ -66,8 +66,9 @@ check "worker on a malformed ID: exit 2" [ $? -eq 2 ]
 mk_campaign w "records = sine:5:2" "pga_g = 0.01, 0.02, 0.03" "solver.test_mode = sleep" \
     "solver.test_sleep_s = 1"
 rq plan jobs/w.campaign >/dev/null 2>&1
-ls jobs/w/queue/pending | sed 's/\.job$//' >jobs/w/array.list
-first=$(sed -n 1p jobs/w/array.list)
+mkdir -p jobs/w/slurm
+ls jobs/w/queue/pending | sed 's/\.job$//' >jobs/w/slurm/index
+first=$(sed -n 1p jobs/w/slurm/index)
 "$RQ_BIN" worker w --index 0 >w4.out 2>&1 &
 wk=$!
 wait_for 10 [ -f "jobs/w/queue/running/$first.job" ]
@@ -75,11 +76,11 @@ rq worker "$RQ_TMP/jobs/w" "$first" >w5.out 2>&1
 check "worker on a job running elsewhere: exit 0, 'running elsewhere'" \
     sh -c "[ $? -eq 0 ] && grep -q 'running elsewhere' w5.out"
 wait "$wk"
-check "worker --index 0 ran line 1 of array.list" sh -c "[ $? -eq 0 ] && grep -q \"job $first done\" w4.out"
+check "worker --index 0 ran line 1 of slurm/index (submit's task index)" sh -c "[ $? -eq 0 ] && grep -q \"job $first done\" w4.out"
 rq worker w --index 7 >w6.out 2>w6.err
 check "worker --index past the list: exit 2 naming FILE:LINE" \
-    sh -c "[ $? -eq 2 ] && grep -q 'jobs/w/array.list:8: error' w6.err"
-second=$(sed -n 2p jobs/w/array.list)
+    sh -c "[ $? -eq 2 ] && grep -q 'jobs/w/slurm/index:8: error' w6.err"
+second=$(sed -n 2p jobs/w/slurm/index)
 printf '%s\n' "$second" >mylist
 rq worker w --index 0 --list mylist --timeout 0.2 --grace 0.1 >w7.out 2>w7.err
 check "worker with --timeout: the job fails, exit 1" \
