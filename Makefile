@@ -204,7 +204,10 @@ install: $(BUILD)/railquake
 	  $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 0755 $(BUILD)/railquake $(DESTDIR)$(PREFIX)/bin/railquake
 	install -m 0644 man/railquake.1 $(DESTDIR)$(PREFIX)/share/man/man1/railquake.1
-	cp -R records models jobs $(DESTDIR)$(PREFIX)/share/railquake/
+	cp -R records models $(DESTDIR)$(PREFIX)/share/railquake/
+	# the shipped campaigns alone: jobs/NAME/ holds a local campaign's queue and journal
+	install -d $(DESTDIR)$(PREFIX)/share/railquake/jobs
+	install -m 0644 jobs/*.campaign $(DESTDIR)$(PREFIX)/share/railquake/jobs/
 
 clean:
 	rm -rf build build-asan build-fuzz

@@ -132,4 +132,16 @@ check "  and the binary" [ -x "$RQ_TMP/root/usr/bin/railquake" ]
 check "the installed program solves from anywhere (PREFIX/share/railquake/models)" \
     cmp -s "$RQ_TMP/x.csv" "$RQ_TMP/i.csv"
 
+# install takes the shipped campaigns, not a local campaign's queue and journal beside them
+t=$RQ_TMP/tree
+mkdir -p "$t/jobs/demo/queue/pending" "$t/tools"
+for f in Makefile records models man; do ln -s "$RQ_TOP/$f" "$t/$f"; done
+cp "$RQ_TOP"/jobs/*.campaign "$t/jobs/"
+echo 'model = test' >"$t/jobs/demo/queue/pending/j0123456789abcde.job"
+echo 'start' >"$t/jobs/demo/journal"
+make -s -C "$t" -o "$b/railquake" install BUILD="$b" DESTDIR="$RQ_TMP/root2" PREFIX=/usr >/dev/null 2>"$err"
+inst=$RQ_TMP/root2/usr/share/railquake/jobs
+check "make install copies the shipped campaigns ($(ls "$RQ_TOP"/jobs/*.campaign | wc -l))" \
+    [ "$(ls "$inst"/*.campaign | wc -l)" -eq "$(ls "$RQ_TOP"/jobs/*.campaign | wc -l)" ]
+check "  and nothing of a campaign run in the tree (no jobs/demo/)" [ ! -e "$inst/demo" ]
 done_testing
