@@ -46,6 +46,8 @@ struct spool_options {
     int progress;           /* enum progress_mode, or -1: a tty line if stderr is a tty */
     int write_status;       /* rewrite jobs/NAME/status.json (the runner does) */
     const char *joblog;     /* --joblog FILE (joblog.h), or NULL */
+    char joblog_path[4096]; /* ... a relative FILE made absolute from the directory the
+                             * command was started in (before it enters the project) */
 };
 
 /* Where the jobs come from (as git's parallel runner asks get_next_task). */

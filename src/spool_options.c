@@ -46,6 +46,19 @@ int spool_parse_halt(struct spool_options *o, const char *spec)
     return RQ_OK;
 }
 
+/* FILE as given when absolute, else under the working directory: run and worker enter
+ * the campaign's project before they open it, and the user meant the directory typed in. */
+static int absolute_path(const struct cli *c, const char *arg, char *out, size_t size)
+{
+    char cwd[4096];
+    int n = arg[0] == '/' ? snprintf(out, size, "%s", arg)
+            : getcwd(cwd, sizeof cwd) ? snprintf(out, size, "%s/%s", cwd, arg)
+                                      : -1;
+    if (n < 0 || (size_t)n >= size)
+        return cli_error(c, "--joblog %s: the path is too long or the working directory unknown", arg);
+    return RQ_OK;
+}
+
 int spool_set_option(struct spool_options *o, const struct cli *c, int key, const char *arg)
 {
     long n = 0;
@@ -72,7 +85,8 @@ int spool_set_option(struct spool_options *o, const struct cli *c, int key, cons
         rc = cli_check(c, spool_parse_halt(o, arg));
         break;
     case SPOOL_OPT_JOBLOG:
-        o->joblog = arg;
+        rc = absolute_path(c, arg, o->joblog_path, sizeof o->joblog_path);
+        o->joblog = o->joblog_path;
         break;
     default:
         return 0;

@@ -75,4 +75,9 @@ if command -v script >/dev/null 2>&1; then
 else
     ok "# SKIP script(1) not installed"
 fi
+# a relative --joblog is the working directory's, wherever the campaign's project is
+mkdir -p elsewhere
+(cd elsewhere && "$RQ_BIN" run "$RQ_TMP/jobs/r" -j 2 --joblog jl2.tsv >/dev/null 2>&1)
+check "run from another directory: --joblog jl2.tsv is written there (the directory typed in)" \
+    sh -c "[ -f elsewhere/jl2.tsv ] && [ ! -e jl2.tsv ]"
 done_testing
