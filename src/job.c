@@ -139,6 +139,43 @@ static size_t short_name(const char *s, char *out, size_t size)
     return (size_t)snprintf(out, size, "%.*s", (int)blen, base);
 }
 
+static int word_cmp(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+int job_options(const struct kvfile *kv, const char *path, char *out, size_t size)
+{
+    static const char *const own[] = {"model", "state", "record", "pga_g", "pga_gal", "speed_kmh",
+                                      "duration_s", "seed", "params", "out", "history", "campaign"};
+    char words[64][128];
+    char *w[64];
+    size_t n = 0, len = 0;
+    out[0] = '\0';
+    for (size_t i = 0; i < kv->count; i++) {
+        int skip = 0;
+        for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
+            skip |= !strcmp(kv->entries[i].key, own[k]);
+        if (skip)
+            continue;
+        if (n == 64 || (size_t)snprintf(words[n], sizeof words[n], "%s=%s", kv->entries[i].key,
+                                        kv->entries[i].value) >= sizeof words[n])
+            return path ? error_input(path, kv->entries[i].line, "too many or too long option keys")
+                        : RQ_ERR_INPUT;
+        w[n] = words[n];
+        n++;
+    }
+    qsort(w, n, sizeof w[0], word_cmp);
+    for (size_t i = 0; i < n; i++) {
+        int m = snprintf(out + len, size - len, "%s%s", i ? " " : "", w[i]);
+        if (m < 0 || (size_t)m >= size - len)
+            return path ? error_input(path, 0, "the option keys do not fit in %zu characters", size)
+                        : RQ_ERR_INPUT;
+        len += (size_t)m;
+    }
+    return RQ_OK;
+}
+
 void job_label(const struct kvfile *kv, char *buf, size_t size)
 {
     const char *record = key_value(kv, "record"), *params = key_value(kv, "params");
@@ -154,7 +191,11 @@ void job_label(const struct kvfile *kv, char *buf, size_t size)
     if (n < size && speed && strtod(speed, NULL) != 0)
         n += (size_t)snprintf(buf + n, size - n, " %s km/h", speed);
     if (n < size && seed)
-        snprintf(buf + n, size - n, " seed %s", seed);
+        n += (size_t)snprintf(buf + n, size - n, " seed %s", seed);
+    /* the solver options: two jobs that differ by one alone are told apart */
+    char options[256];
+    if (n < size && job_options(kv, NULL, options, sizeof options) == RQ_OK && options[0])
+        snprintf(buf + n, size - n, " %s", options);
 }
 
 void job_label_file(const char *path, char *buf, size_t size)

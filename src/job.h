@@ -36,10 +36,15 @@ int job_load(struct job *job, const char *path, int nwords, char **words);
 int job_from_keys(struct job *job, struct kvfile *keys);
 /* Hash as described above into job->id. */
 int job_compute_id(struct job *job);
+/* The job keys that are neither the grid's nor outputs (solver options such as
+ * bump_stop, track), as sorted "key=value" words in out ("" when none); too many or too
+ * long: RQ_ERR_INPUT naming path (NULL: quiet). */
+int job_options(const struct kvfile *kv, const char *path, char *out, size_t size);
 /* What a job is, for people: "elcentro-1940-ns crh-2d C 0.05 g", from its keys: the
  * record's and the parameter file's names without directory and extension (the model
- * when there is no params), the state, the PGA as given (g or gal), and the speed
- * and seed when set ("300 km/h", "seed 3"). Always a string (empty keys: "?"). */
+ * when there is no params), the state, the PGA as given (g or gal), the speed and seed
+ * when set ("300 km/h", "seed 3"), then its solver options (job_options: "track=fe").
+ * Always a string (empty keys: "?"). */
 void job_label(const struct kvfile *kv, char *buf, size_t size);
 /* The same from a job file; "" when it cannot be read. */
 void job_label_file(const char *path, char *buf, size_t size);

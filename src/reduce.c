@@ -2,6 +2,7 @@
 #include "reduce.h"
 #include "csv.h"
 #include "error.h"
+#include "job.h"
 #include "kvfile.h"
 
 #include <dirent.h>
@@ -161,42 +162,6 @@ static int read_result(const char *path, const char *stem, struct reduce_row *ro
 done:
     csv_release(&t);
     return rc;
-}
-
-static int word_cmp(const void *a, const void *b)
-{
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-/* The job keys that are neither the grid's nor outputs, as sorted "key=value" words. */
-static int job_options(const struct kvfile *kv, const char *path, char *out, size_t size)
-{
-    static const char *const own[] = {"model", "state", "record", "pga_g", "pga_gal", "speed_kmh",
-                                      "duration_s", "seed", "params", "out", "history", "campaign"};
-    char words[64][128];
-    char *w[64];
-    size_t n = 0, len = 0;
-    out[0] = '\0';
-    for (size_t i = 0; i < kv->count; i++) {
-        int skip = 0;
-        for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
-            skip |= !strcmp(kv->entries[i].key, own[k]);
-        if (skip)
-            continue;
-        if (n == 64 || (size_t)snprintf(words[n], sizeof words[n], "%s=%s", kv->entries[i].key,
-                                        kv->entries[i].value) >= sizeof words[n])
-            return error_input(path, kv->entries[i].line, "too many or too long option keys");
-        w[n] = words[n];
-        n++;
-    }
-    qsort(w, n, sizeof w[0], word_cmp);
-    for (size_t i = 0; i < n; i++) {
-        int m = snprintf(out + len, size - len, "%s%s", i ? " " : "", w[i]);
-        if (m < 0 || (size_t)m >= size - len)
-            return error_input(path, 0, "the option keys do not fit in %zu characters", size);
-        len += (size_t)m;
-    }
-    return RQ_OK;
 }
 
 /* params and seed from queue_dir/SUB/ID.job, the first SUB that has it: *found = 1,
@@ -437,7 +402,8 @@ int reduce_same_curve(const struct reduce_row *a, const struct reduce_row *b)
 }
 
 /* peaks.csv, for people: the identity of the job first (the text columns the solver
- * writes first, then the job file's params and seed), then the solver's numbers at
+ * writes first, then the job file's params, seed and solver options: two rows that
+ * differ by an option alone are two vehicles or solvers), then the solver's numbers at
  * REDUCE_PEAKS_DIGITS significant digits (counts exact). The result files keep 10. */
 void reduce_write_peaks(const struct reduce_set *s, FILE *fp)
 {
@@ -450,6 +416,7 @@ void reduce_write_peaks(const struct reduce_set *s, FILE *fp)
         if (c == nid - 1) {
             csv_put_text(fp, "params", 0);
             csv_put_text(fp, "seed", 0);
+            csv_put_text(fp, "options", 0);
         }
     }
     csv_end_row(fp);
@@ -465,6 +432,7 @@ void reduce_write_peaks(const struct reduce_set *s, FILE *fp)
             if (c == nid - 1) {
                 csv_put_text(fp, r->params, 0);
                 csv_put_text(fp, r->seed, 0);
+                csv_put_text(fp, r->options, 0);
             }
         }
         csv_end_row(fp);

@@ -29,11 +29,11 @@ check "summary names the warning threshold" grep -q 'warning threshold (State C,
 check "peaks.csv: header + 31 rows" [ "$(wc -l <"$out/peaks.csv")" -eq 32 ]
 check "peaks.csv: CRLF line ends (RFC 4180)" [ "$(tr -cd '\r' <"$out/peaks.csv" | wc -c)" -eq 32 ]
 check "peaks.csv keeps the intensity columns" grep -q 'pgv_cm_s' "$out/peaks.csv"
-check "peaks.csv: the job's identity first (job_id, model, state, record, params, seed)" \
-    sh -c "head -n 1 '$out/peaks.csv' | grep -q '^job_id,model,state,record,params,seed,pga_g,pga_gal,speed_kmh,'"
+check "peaks.csv: the job's identity first (job_id, model, state, record, params, seed, options)" \
+    sh -c "head -n 1 '$out/peaks.csv' | grep -q '^job_id,model,state,record,params,seed,options,pga_g,pga_gal,speed_kmh,'"
 check "peaks.csv: numbers at 7 significant digits at most" \
     sh -c "tr -d '\r' <'$out/peaks.csv' | tr ',' '\n' | grep -E '^-?[0-9.]+(e[-+][0-9]+)?$' | sed 's/e.*//; s/[-.]//g; s/^0*//' | awk 'length > 7' | grep -q . && exit 1 || exit 0"
-awk -F, 'NR > 1 { print $4 "|" $3 "|" $9 "|" $8 }' "$out/peaks.csv" | tr -d '\r' >order.got
+awk -F, 'NR > 1 { print $4 "|" $3 "|" $10 "|" $9 }' "$out/peaks.csv" | tr -d '\r' >order.got
 {
     for v in 100 200 300; do echo "|B|$v|0"; done
     for k in 1 2 3 4 5 6 7 8 9 10; do echo "'=HYPERLINK(1)|C|0|$(rq_level $k | cut -d' ' -f2)"; done

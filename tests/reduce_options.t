@@ -89,6 +89,8 @@ check "two tracks: one A, B, C set per track, each within its track (A = B + C e
     { n++; if ($h["qp_abs_err"] > 1e-12) bad = 1; seen[$h["options"]] = $h["qp_a"] }
     END { exit bad || n != 2 || seen["track=lumped"] != 0.3 || seen["track=fe"] != 0.6 }' trs.csv
 tr -d '\r' <results/tr/table6.csv >trt.csv
+check "two tracks: peaks.csv names each row's options (3 track=fe, 3 track=lumped)" \
+    sh -c "[ \$(tr -d '\\r' <results/tr/peaks.csv | grep -c ',track=fe,') -eq 3 ] && [ \$(tr -d '\\r' <results/tr/peaks.csv | grep -c ',track=lumped,') -eq 3 ]"
 check "two tracks: table6.csv has C, B, A per track, named in its options column" \
     sh -c "[ \$(grep -c ',track=fe\$' trt.csv) -eq 3 ] && [ \$(grep -c ',track=lumped\$' trt.csv) -eq 3 ]"
 check "two tracks: the report's Table 6 names each track" \

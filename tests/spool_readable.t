@@ -12,10 +12,10 @@ mk_campaign r "records = sine:5:2, sine:5:1" "pga_g = 0.01:0.01:0.03" "solver.te
 rq plan jobs/r.campaign >/dev/null 2>&1
 rq run r -j 2 --joblog jl.tsv >run.out 2>&1
 check "run with failures: exit 1" [ $? -eq 1 ]
-check "a done line names the job (record, model, state, PGA) and its ID" \
-    grep -Eq '^railquake: done sine:5:[12] test C 0\.0[123] g \[j[0-9a-f]{15}\]' run.out
+check "a done line names the job (record, model, state, PGA, its solver option) and its ID" \
+    grep -Eq '^railquake: done sine:5:[12] test C 0\.0[123] g test_mode=ok \[j[0-9a-f]{15}\]' run.out
 check "a failed line too, with the reason" \
-    grep -Eq '^railquake: failed sine:5:[12] test C 0\.0[123] g \[j[0-9a-f]{15}\]: exit 1' run.out
+    grep -Eq '^railquake: failed sine:5:[12] test C 0\.0[123] g test_mode=exit1 \[j[0-9a-f]{15}\]: exit 1' run.out
 
 # the job log
 check "joblog: GNU Parallel's header (with CPU and the job's label)" \
@@ -31,12 +31,12 @@ check "joblog: 6 exit 0 and 6 exit 1" \
     [ "$(awk -F '\t' 'NR > 1 { print $6 }' jl.tsv | sort | uniq -c | tr -s ' ' | tr '\n' ';')" = " 6 0; 6 1;" ]
 check "joblog: runtime and CPU are seconds >= 0" \
     [ "$(awk -F '\t' 'NR > 1 && !($4 >= 0 && $5 >= 0 && $4 ~ /^[0-9.]+$/ && $5 ~ /^[0-9.]+$/)' jl.tsv | wc -l)" -eq 0 ]
-check "joblog: the Job column is the label" grep -Eq "$(printf '\tsine:5:[12] test C 0\\.0[123] g\tj')" jl.tsv
+check "joblog: the Job column is the label" grep -Eq "$(printf '\tsine:5:[12] test C 0\\.0[123] g test_mode=(ok|exit1)\tj')" jl.tsv
 
 # status names the failures by what they are
 rq status r >status.out 2>&1
 check "status: each failed job with its label and reason" \
-    [ "$(grep -Ec '^  j[0-9a-f]{15}  sine:5:[12] test C 0\.0[123] g: exit 1' status.out)" -eq 6 ]
+    [ "$(grep -Ec '^  j[0-9a-f]{15}  sine:5:[12] test C 0\.0[123] g test_mode=exit1: exit 1' status.out)" -eq 6 ]
 
 # a second run: says what it skips; the joblog grows
 rq run r -j 2 --joblog jl.tsv >run2.out 2>&1
@@ -71,7 +71,7 @@ if command -v script >/dev/null 2>&1; then
     rq plan jobs/t.campaign >/dev/null 2>&1
     script -qec "$RQ_BIN run t -j 1" tty.out >/dev/null 2>&1
     check "on a terminal: the longest-running job by its label" \
-        sh -c "tr '\r' '\n' <tty.out | grep -q 'longest: sine:5:2 test C 0.01 g 0:0[01]'"
+        sh -c "tr '\r' '\n' <tty.out | grep -q 'longest: sine:5:2 test C 0.01 g test_mode=sleep.* 0:0[01]'"
 else
     ok "# SKIP script(1) not installed"
 fi
