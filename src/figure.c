@@ -109,9 +109,7 @@ static int cmp_curve_row(const void *x, const void *y)
 {
     const struct reduce_row *a = *(const struct reduce_row *const *)x;
     const struct reduce_row *b = *(const struct reduce_row *const *)y;
-    int c = strcmp(a->p.model, b->p.model);
-    if (!c)
-        c = strcmp(a->params, b->params);
+    int c = reduce_set_cmp(a, b);   /* model, params, options: a set's curves together */
     if (!c)
         c = strcmp(a->p.record, b->p.record);
     if (!c && a->p.speed_kmh != b->p.speed_kmh)
@@ -132,7 +130,7 @@ static void curves_number(struct curves *cv)
             const struct reduce_row *q = cv->rows[cv->start[j]];
             if (!strcmp(q->p.record, r->p.record))
                 rec = cv->record_ix[j];
-            if (!strcmp(q->p.model, r->p.model) && !strcmp(q->params, r->params))
+            if (reduce_set_cmp(q, r) == 0)
                 set = cv->set_ix[j];
         }
         cv->record_ix[k] = rec;
@@ -164,8 +162,7 @@ static int curves_build(struct curves *cv, const struct reduce_set *s)
     for (size_t i = 0; i < cv->n; i++) {
         if (i == 0 || !same_curve(cv->rows[i - 1], cv->rows[i]))
             cv->start[cv->ncurves++] = i;
-        if (i > 0 && (strcmp(cv->rows[0]->p.model, cv->rows[i]->p.model) ||
-                      strcmp(cv->rows[0]->params, cv->rows[i]->params)))
+        if (i > 0 && reduce_set_cmp(cv->rows[0], cv->rows[i]))
             cv->several_sets = 1;
         if (i > 0 && cv->rows[0]->p.speed_kmh != cv->rows[i]->p.speed_kmh)
             cv->several_speeds = 1;
@@ -192,8 +189,9 @@ static void curve_label(const struct curves *cv, size_t k, char *buf, size_t siz
     size_t n;
     if (cv->several_sets) {
         const char *base = strrchr(r->params, '/');
-        n = (size_t)snprintf(buf, size, "%.100s (%s %.100s)", info.label, r->p.model,
-                             base ? base + 1 : r->params[0] ? r->params : "default");
+        n = (size_t)snprintf(buf, size, "%.100s (%s %.100s%s%.100s)", info.label, r->p.model,
+                             base ? base + 1 : r->params[0] ? r->params : "default",
+                             r->options[0] ? ", " : "", r->options);
     } else {
         n = (size_t)snprintf(buf, size, "%s", info.label);
     }

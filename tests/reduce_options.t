@@ -101,4 +101,15 @@ check "two tracks: the headline's two sets read apart (', track=fe' and ', track
     sh -c "grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=fe:' results/tr/report.html && grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=lumped:' results/tr/report.html"
 check "... and so do the summary's lines" \
     sh -c "grep -q 'warning threshold (State C, Q/P 0.20, track=fe)' tr.out && grep -q 'warning threshold (State C, Q/P 0.20, track=lumped)' tr.out"
+# a solver-option axis: one curve per option in the Q/P figure, named by its option
+if command -v gnuplot >/dev/null 2>&1; then
+    printf 'name = vo\nmodel = 2d\nrecords = sine:5:1\npga_g = 0.01:0.01:0.03\nsolver.vertical_ratio = 0, 0.5\n' >jobs/vo.campaign
+    rq plan jobs/vo.campaign >/dev/null 2>&1 && rq run vo -q >/dev/null 2>&1 && rq reduce vo >/dev/null 2>&1
+    check "an option axis: the figure's legend has one curve per option, each named once" \
+        sh -c "[ \$(grep -o 'sine:5:1 (2d default, vertical_ratio=0)' results/vo/fig_qp_vs_pga.svg | wc -l) -ge 1 ] &&
+               [ \$(grep -o 'sine:5:1 (2d default, vertical_ratio=0.5)' results/vo/fig_qp_vs_pga.svg | wc -l) -ge 1 ] &&
+               [ \$(grep -o 'sine:5:1[^<]*' results/vo/fig_qp_vs_pga.svg | sort -u | wc -l) -eq 2 ]"
+else
+    ok "# SKIP gnuplot not found"
+fi
 done_testing
