@@ -331,10 +331,13 @@ static int parse_entries(struct campaign *c, const struct kvfile *kv)
             rc = parse_scoped(c, scoped, state, e);
         else if (!strcmp(e->key, "name"))
             rc = set_scalar(c, &c->name, e);
-        else if (!strcmp(e->key, "model"))
+        else if (!strcmp(e->key, "model")) {
             rc = set_scalar(c, &c->model, e);
-        else if (!strcmp(e->key, "duration_s"))
+            c->model_line = e->line;
+        } else if (!strcmp(e->key, "duration_s")) {
             rc = set_scalar(c, &c->duration_s, e);
+            c->duration_s_line = e->line;
+        }
         else if (!strcmp(e->key, "extend"))
             rc = ladder_parse(&c->extend, e->value, c->path, e->line);
         else if (!strcmp(e->key, "extend_ratio"))
@@ -594,7 +597,7 @@ int campaign_job(const struct campaign *c, size_t k, struct kvfile *job)
     if (n_axes > 64)
         return error_run("too many grid axes in %s", c->path);
     job->path = strdup(c->path);
-    int rc = job->path ? kvfile_set(job, "model", c->model, 0) : error_run("out of memory");
+    int rc = job->path ? kvfile_set(job, "model", c->model, c->model_line) : error_run("out of memory");
     size_t idx[64], rest = k;
     for (size_t i = n_axes; i-- > 0;) {
         idx[i] = rest % axes[i].count;
@@ -603,7 +606,7 @@ int campaign_job(const struct campaign *c, size_t k, struct kvfile *job)
     for (size_t i = 0; i < n_axes && rc == RQ_OK; i++)
         rc = kvfile_set(job, axes[i].key, axes[i].values[idx[i]], axes[i].line);
     if (rc == RQ_OK && c->duration_s)
-        rc = kvfile_set(job, "duration_s", c->duration_s, 0);
+        rc = kvfile_set(job, "duration_s", c->duration_s, c->duration_s_line);
     if (rc < 0)
         kvfile_release(job);
     return rc;

@@ -65,6 +65,7 @@ struct campaign {
     char *name;
     char *model;
     char *duration_s;       /* NULL: the record's length */
+    long model_line, duration_s_line;   /* their lines in the campaign file */
     struct campaign_axis *axes;
     size_t n_axes;
     size_t n_values;        /* all axes' values together, at most CAMPAIGN_MAX_VALUES */

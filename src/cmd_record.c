@@ -136,7 +136,7 @@ static int info_option(const struct cli *c, int opt, const char *v, struct recor
 
 static int record_info(int argc, char **argv)
 {
-    struct record_options o = {NULL, 0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0};
+    struct record_options o = {NULL, 0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0, NULL, 0};
     struct cli c;
     const char *arg;
     double pga_g = 0;

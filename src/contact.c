@@ -6,7 +6,10 @@
 #include "error.h"
 #include "kvfile.h"
 
+#include <errno.h>
 #include <math.h>
+#include <string.h>
+#include <unistd.h>
 
 /* ---- Hertz normal contact ------------------------------------------------------ */
 
@@ -38,6 +41,16 @@ int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choi
     out->tread_kind = (enum contact_tread)tread;
     out->exact_roll = roll == 1;
     return RQ_OK;
+}
+
+int contact_profile_load(struct profile *out, const struct kvfile *kv, const char *key, const char *name)
+{
+    char buf[1024];
+    const char *path = profile_path(name, kv->path, buf, sizeof buf);
+    const struct kv_entry *e = kvfile_find(kv, key);
+    if (access(path, R_OK) != 0 && e && !strcmp(e->value, name))
+        return error_input(kv->path, e->line, "%s = %s: cannot read %s: %s", key, name, path, strerror(errno));
+    return profile_load(out, path);   /* (a job's own name: the profile file's message) */
 }
 
 double contact_hertz_G(double wheel_radius_m, enum contact_tread tread)

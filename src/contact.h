@@ -321,6 +321,10 @@ struct contact_pair_choice {
 struct kvfile;
 int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choice *override,
                          struct contact_pair_choice *out);
+/* The profile 'name' of key (wheel_profile, rail_profile) loaded (profile.h's
+ * profile_path beside the params file kv): a file the params file names that cannot be
+ * read is bad input at its line there. */
+int contact_profile_load(struct profile *out, const struct kvfile *kv, const char *key, const char *name);
 /* N = (delta / G)^{3/2} for delta > 0, else 0; dN/ddelta in *stiffness (may be NULL). */
 double contact_hertz_force(double delta_m, double G, double *stiffness);
 /* The share of a contact point's normal load carried by the flange zone's bristles (the

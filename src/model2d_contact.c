@@ -94,7 +94,6 @@ static int load_profiles(struct model2d *m, const struct model2d_params *p, cons
     if (rc < 0)
         return rc;
     const char *wheel = pair->wheel, *rail = pair->rail;
-    char buf[1024];
     if (!strcmp(wheel, "cone")) {
         struct cone_flange cf = {
             .tread_slope_inv = p->cone_inv,
@@ -105,11 +104,11 @@ static int load_profiles(struct model2d *m, const struct model2d_params *p, cons
         };
         rc = profile_cone_flange(&m->wheel_profile, &cf);
     } else {
-        rc = profile_load(&m->wheel_profile, profile_path(wheel, kv->path, buf, sizeof buf));
+        rc = contact_profile_load(&m->wheel_profile, kv, "wheel_profile", wheel);
     }
     if (rc < 0)
         return rc;
-    return profile_load(&m->rail_profile, profile_path(rail, kv->path, buf, sizeof buf));
+    return contact_profile_load(&m->rail_profile, kv, "rail_profile", rail);
 }
 
 int model2d_contact_init(struct model2d *m, const struct model2d_params *p, const struct kvfile *kv,

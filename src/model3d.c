@@ -235,9 +235,8 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
                            "wheel is the 2D model's (its cone_* keys are in the 2D params files); "
                            "model 3d takes a profile file");
     }
-    char buf[1024];
-    if ((rc = profile_load(&m->wheel_profile, profile_path(pair.wheel, kv->path, buf, sizeof buf))) < 0 ||
-        (rc = profile_load(&m->rail_profile, profile_path(pair.rail, kv->path, buf, sizeof buf))) < 0)
+    if ((rc = contact_profile_load(&m->wheel_profile, kv, "wheel_profile", pair.wheel)) < 0 ||
+        (rc = contact_profile_load(&m->rail_profile, kv, "rail_profile", pair.rail)) < 0)
         return rc;
     struct contact_track trk = {
         .gauge_m = p->gauge, .gauge_depth_m = p->gauge_depth, .back_to_back_m = p->back_to_back,

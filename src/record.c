@@ -414,46 +414,46 @@ fail:
 
 /* ---- the sine ----------------------------------------------------------------------- */
 
-static int spec_number(const char *spec, const char *s, size_t n, double *v)
+static int spec_number(struct source_info from, const char *spec, const char *s, size_t n, double *v)
 {
     char buf[64], *end;
     if (n == 0 || n >= sizeof buf)
-        return error_input("command line", 0, "record '%s': expected a number", spec);
+        return error_input(from.file, from.line, "record '%s': expected a number", spec);
     memcpy(buf, s, n);
     buf[n] = '\0';
     errno = 0;
     *v = strtod(buf, &end);
     if (*end || errno == ERANGE || !isfinite(*v) || !(*v > 0))
-        return error_input("command line", 0, "record '%s': '%s' is not a positive number", spec, buf);
+        return error_input(from.file, from.line, "record '%s': '%s' is not a positive number", spec, buf);
     return RQ_OK;
 }
 
 /* sine:CYCLES:FREQ_HZ[:DT_S]: a(t) = sin(2 pi f t) m/s^2 for 0 <= t <= CYCLES / f, zero
  * after. The phase is reduced to one cycle before sin() so cycle ends are exact zeros. */
-static int load_sine(struct record *r, const char *spec)
+static int load_sine(struct record *r, const char *spec, struct source_info from)
 {
     const char *p = spec + 5, *c1 = strchr(p, ':');
     double cycles, f, dt;
     if (!c1)
-        return error_input("command line", 0, "record '%s': expected sine:CYCLES:FREQ_HZ[:DT_S]", spec);
+        return error_input(from.file, from.line, "record '%s': expected sine:CYCLES:FREQ_HZ[:DT_S]", spec);
     const char *c2 = strchr(c1 + 1, ':');
-    int rc = spec_number(spec, p, (size_t)(c1 - p), &cycles);
+    int rc = spec_number(from, spec, p, (size_t)(c1 - p), &cycles);
     if (rc == RQ_OK)
-        rc = spec_number(spec, c1 + 1, c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1), &f);
+        rc = spec_number(from, spec, c1 + 1, c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1), &f);
     if (rc < 0)
         return rc;
     dt = 1.0 / (SINE_SAMPLES_PER_CYCLE * f);
-    if (c2 && (rc = spec_number(spec, c2 + 1, strlen(c2 + 1), &dt)) < 0)
+    if (c2 && (rc = spec_number(from, spec, c2 + 1, strlen(c2 + 1), &dt)) < 0)
         return rc;
     double steps = cycles / (f * dt);
     if (!(dt >= RECORD_MIN_DT_S && dt <= RECORD_MAX_DT_S))
-        return error_input("command line", 0, "record '%s': dt = %g s is not in [%g, %g] s%s", spec, dt,
+        return error_input(from.file, from.line, "record '%s': dt = %g s is not in [%g, %g] s%s", spec, dt,
                            RECORD_MIN_DT_S, RECORD_MAX_DT_S, c2 ? "" : " (dt = 1 / (200 FREQ_HZ))");
     if (!(cycles / f <= RECORD_MAX_DURATION_S))
-        return error_input("command line", 0, "record '%s': %g s of motion, over the limit of %g s", spec,
+        return error_input(from.file, from.line, "record '%s': %g s of motion, over the limit of %g s", spec,
                            cycles / f, RECORD_MAX_DURATION_S);
     if (steps > SINE_MAX_SAMPLES)
-        return error_input("command line", 0, "record '%s': %.0f samples is too many", spec, steps);
+        return error_input(from.file, from.line, "record '%s': %.0f samples is too many", spec, steps);
     size_t n = (size_t)floor(steps + 1e-9) + 1;
     r->accel_m_s2 = malloc(n * sizeof *r->accel_m_s2);
     r->format = strdup("sine");
@@ -485,7 +485,7 @@ int record_spec_is_manifest(const char *spec)
 
 int record_load(struct record *r, const char *spec, const struct record_options *opt)
 {
-    static const struct record_options none = {NULL, 0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0};
+    static const struct record_options none = {NULL, 0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0, NULL, 0};
     char tried[8192], *found = NULL;
     int rc;
     memset(r, 0, sizeof *r);
@@ -493,12 +493,13 @@ int record_load(struct record *r, const char *spec, const struct record_options 
     r->paper_pga_gal = NAN;
     if (!opt)
         opt = &none;
+    struct source_info from = {opt->spec_file ? opt->spec_file : "command line", opt->spec_line};
     if (!spec || !*spec)
-        return error_input("command line", 0, "empty record name");
+        return error_input(from.file, from.line, "empty record name");
     if (!strncmp(spec, "sine:", 5)) {
-        rc = load_sine(r, spec);
+        rc = load_sine(r, spec, from);
     } else if (!strncmp(spec, "stochastic:", 11)) {
-        rc = stochastic_load(r, spec + 11, opt->search_path);
+        rc = stochastic_load(r, spec + 11, opt->search_path, from.file, from.line);
     } else {
         /* a file: as given, else on the search path */
         if (!path_find(spec, NULL, opt->search_path, &found, tried, sizeof tried) &&

@@ -74,6 +74,10 @@ struct record_options {
     double dt_s;                   /* <= 0 or NaN: from the manifest or the file */
     int use_cut;                   /* 1: when trim_s is not given, trim to the manifest's
                                     * duration_s (the paper's cut), as a job does */
+    /* where the record was named, for the messages of a bad sine: or stochastic: spec
+     * (NULL: "command line") */
+    const char *spec_file;
+    long spec_line;
 };
 
 /* Units name -> factor to m/s^2 (g: RQ_G_M_S2, gal = cm/s^2: 0.01, m/s2: 1);

@@ -156,10 +156,19 @@ int solver_check_params(struct job *job)
                                        : RQ_OK;
 }
 
+/* How a job's motion named by its key 'key' is read: cut to the job's window (a
+ * manifest's cut when the job has no duration_s), a bad spec named at the key's line. */
+static struct record_options motion_options(const struct job *job, const char *key)
+{
+    const struct kv_entry *e = kvfile_find(&job->keys, key);
+    return (struct record_options){.trim_s = job->duration_s, .use_cut = 1, .spec_file = job->keys.path,
+                                   .spec_line = e ? e->line : 0};
+}
+
 int solver_check_motion(struct job *job, double *motion_s)
 {
     struct record rec = {0}, vrec = {0};
-    struct record_options ropt = {.trim_s = job->duration_s, .use_cut = 1};
+    struct record_options ropt = motion_options(job, "record");
     const struct record *src;
     double factor;
     *motion_s = NAN;
@@ -182,7 +191,7 @@ double solver_keys_max_step(const struct record *ground)
 
 int solver_keys_motion(struct job *job, struct record *rec, struct peaks *out)
 {
-    struct record_options ropt = {.trim_s = job->duration_s, .use_cut = 1};
+    struct record_options ropt = motion_options(job, "record");
     int rc = record_load(rec, job->record, &ropt);
     if (rc < 0)
         return rc;
@@ -240,12 +249,12 @@ int solver_keys_vertical(struct job *job, const struct record *rec, struct recor
         return RQ_OK;
     /* the horizontal's own scale: its scaled peak over its peak as recorded */
     struct record raw = {0};
-    struct record_options ropt = {.trim_s = job->duration_s, .use_cut = 1};
+    struct record_options ropt = motion_options(job, "record"), vopt = motion_options(job, "vertical");
     rc = record_load(&raw, job->record, &ropt);
     double peak = rc < 0 ? 0 : record_pga(&raw, NULL, NULL);
     record_release(&raw);
     if (rc == RQ_OK)
-        rc = record_load(vrec, spec, &ropt);
+        rc = record_load(vrec, spec, &vopt);
     if (rc < 0)
         return rc;
     *src = vrec;

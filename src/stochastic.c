@@ -179,20 +179,21 @@ static int is_file(const char *p)
     return stat(p, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-int stochastic_load(struct record *r, const char *spec, const char *search_path)
+int stochastic_load(struct record *r, const char *spec, const char *search_path, const char *from_file,
+                    long from_line)
 {
     char site_name[2048], path[4096], tried[8192] = "";
     uint64_t seed = 1;
     const char *colon = strrchr(spec, ':');
     size_t n = colon ? (size_t)(colon - spec) : strlen(spec);
     if (n == 0 || n >= sizeof site_name)
-        return error_input("command line", 0, "stochastic:%s: expected stochastic:SITE[:SEED]", spec);
+        return error_input(from_file, from_line, "stochastic:%s: expected stochastic:SITE[:SEED]", spec);
     if (colon) {
         char *end;
         errno = 0;
         unsigned long long s = strtoull(colon + 1, &end, 10);
         if (end == colon + 1 || *end || errno == ERANGE || colon[1] == '-')
-            return error_input("command line", 0, "stochastic:%s: seed '%s' is not a whole number",
+            return error_input(from_file, from_line, "stochastic:%s: seed '%s' is not a whole number",
                                spec, colon + 1);
         seed = s;
     }

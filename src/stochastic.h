@@ -43,6 +43,7 @@ double stochastic_envelope(const struct stochastic_site *site, double t_s);
 int stochastic_generate(struct record *r, const struct stochastic_site *site, uint64_t seed);
 /* spec after "stochastic:": SITE[:SEED] (SEED a decimal integer, default 1); SITE is
  * looked up as given, then under each directory of search_path (NULL: records/). */
-int stochastic_load(struct record *r, const char *spec, const char *search_path);
+int stochastic_load(struct record *r, const char *spec, const char *search_path, const char *from_file,
+                    long from_line);
 
 #endif

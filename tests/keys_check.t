@@ -139,6 +139,21 @@ check "... a tail_s that makes the run longer than an hour (the motion counted)"
 check "... and a 3D job's history step" \
     plan_refused h3 'model = 3d\nstates = C\nrecords = sine:5:2\npga_g = 0.01\nduration_s = 1\nsolver.history_dt_s = 2\n' \
     "^jobs/h3.campaign:6: .*history_dt_s = 2 s is outside"
+# a bad motion spec, the campaign's duration_s and a params file's missing profile are
+# named at their lines
+check "records = sine:5:x fails plan at the records line" \
+    plan_refused spec 'model = 2d\nrecords = sine:5:x\npga_g = 0.01\n' "^jobs/spec.campaign:2: .*'x' is not a positive number"
+check "... a stochastic seed that is not a number too" \
+    plan_refused sto 'model = 2d\nrecords = stochastic:records/medium-soil.site:x\npga_g = 0.01\n' "^jobs/sto.campaign:2: .*seed 'x' is not a whole number"
+check "... and solver.vertical = sine:5:x at its line" \
+    plan_refused vsp 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.vertical = sine:5:x\n' "^jobs/vsp.campaign:4: .*'x' is not a positive number"
+check "duration_s = 5000 at the campaign's line" \
+    plan_refused dur 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nduration_s = 5000\n' "^jobs/dur.campaign:4: .*duration_s = 5000 must be in"
+sed 's|^wheel_profile .*|wheel_profile = models/profiles/nosuch.prof|' "$RQ_TOP/models/crh-2d.params" >prof.params
+line=$(grep -n '^wheel_profile' prof.params | cut -d: -f1)
+rq solve model=2d params=prof.params record=sine:5:2 pga_g=0.01 >/dev/null 2>e
+check "a params file's missing wheel profile is bad input at that line ($line)" \
+    sh -c "[ $? -eq 2 ] && grep -q '^prof.params:$line: error: wheel_profile = models/profiles/nosuch.prof: cannot read' e"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]

@@ -77,7 +77,7 @@ static void check_file(const char *shared, const struct expect *e)
 {
     char path[2048];
     snprintf(path, sizeof path, "%s/%s", shared, e->file);
-    struct record_options o = {NULL, 0, RECORD_BASELINE_NONE, NULL, e->units, e->dt_given, 0};
+    struct record_options o = {NULL, 0, RECORD_BASELINE_NONE, NULL, e->units, e->dt_given, 0, NULL, 0};
     struct record r;
     if (!ok(record_load(&r, path, &o) == RQ_OK, "%s: read", e->file))
         return;
@@ -151,7 +151,7 @@ static void test_shared(void)
     }
     ok(paper == 6, "six manifests have role = paper (got %d)", paper);
     /* the paper's cut: Kobe 25 s keeps its peak at 6.93 s */
-    struct record_options cut = {NULL, 25, RECORD_BASELINE_NONE, NULL, NULL, 0, 0};
+    struct record_options cut = {NULL, 25, RECORD_BASELINE_NONE, NULL, NULL, 0, 0, NULL, 0};
     struct record r;
     if (ok(record_load(&r, "records/kobe-1995-kakogawa-kak090.rec", &cut) == RQ_OK, "Kobe cut to 25 s")) {
         ok(r.npts == 2501 && r.npts_file == 4091, "25 s at 0.01 s: 2501 samples of 4091");
@@ -199,9 +199,9 @@ static void test_units(void)
     put("u_gal.txt", "98.0665\n-196.133\n49.03325\n");
     put("u_ms2.txt", "0.980665\n-1.96133\n0.4903325\n");
     struct record a, b, c;
-    struct record_options og = {NULL, 0, RECORD_BASELINE_NONE, NULL, NULL, 0.01, 0};
-    struct record_options ogal = {NULL, 0, RECORD_BASELINE_NONE, NULL, "gal", 0.01, 0};
-    struct record_options oms = {NULL, 0, RECORD_BASELINE_NONE, NULL, "m/s2", 0.01, 0};
+    struct record_options og = {NULL, 0, RECORD_BASELINE_NONE, NULL, NULL, 0.01, 0, NULL, 0};
+    struct record_options ogal = {NULL, 0, RECORD_BASELINE_NONE, NULL, "gal", 0.01, 0, NULL, 0};
+    struct record_options oms = {NULL, 0, RECORD_BASELINE_NONE, NULL, "m/s2", 0.01, 0, NULL, 0};
     ok(record_load(&a, tmp_path("u_g.txt"), &og) == 0 && record_load(&b, tmp_path("u_gal.txt"), &ogal) == 0 &&
        record_load(&c, tmp_path("u_ms2.txt"), &oms) == 0, "three unit files load");
     int same = a.npts == 3 && b.npts == 3 && c.npts == 3;
@@ -213,7 +213,7 @@ static void test_units(void)
     record_release(&a);
     record_release(&b);
     record_release(&c);
-    struct record_options clash = {NULL, 0, RECORD_BASELINE_NONE, NULL, "gal", 0.01, 0};
+    struct record_options clash = {NULL, 0, RECORD_BASELINE_NONE, NULL, "gal", 0.01, 0, NULL, 0};
     ok(record_load(&a, tmp_path("u_g.txt"), &clash) == RQ_ERR_INPUT, "units given that contradict the header are rejected");
 }
 
@@ -222,9 +222,9 @@ static void test_baseline_trim(void)
     /* a = 1 + 2 t (m/s^2) exactly linear: mean leaves the slope, linear leaves zero */
     put("lin.txt", "# t (s), a (m/s^2)\n0 1\n0.5 2\n1 3\n1.5 4\n2 5\n");
     struct record r;
-    struct record_options om = {NULL, 0, RECORD_BASELINE_MEAN, NULL, NULL, 0, 0};
-    struct record_options ol = {NULL, 0, RECORD_BASELINE_LINEAR, NULL, NULL, 0, 0};
-    struct record_options ot = {NULL, 1.0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0};
+    struct record_options om = {NULL, 0, RECORD_BASELINE_MEAN, NULL, NULL, 0, 0, NULL, 0};
+    struct record_options ol = {NULL, 0, RECORD_BASELINE_LINEAR, NULL, NULL, 0, 0, NULL, 0};
+    struct record_options ot = {NULL, 1.0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0, NULL, 0};
     if (ok(record_load(&r, tmp_path("lin.txt"), &om) == RQ_OK, "two-column m/s^2 with '#' header")) {
         double s = 0;
         for (size_t k = 0; k < r.npts; k++)
@@ -282,7 +282,7 @@ static void test_layouts(void)
     ok(system(cmd) == 0, "data directory");
     put("data/d.txt", "1\n-2\n3\n");
     put("m.rec", "name = m\nfile = d.txt\nunits = gal\ndt = 0.01\n");
-    struct record_options os = {dir, 0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0};
+    struct record_options os = {dir, 0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0, NULL, 0};
     ok(record_load(&r, tmp_path("m.rec"), &os) == RQ_OK && r.npts == 3 && r.accel_m_s2[1] == -0.02,
        "manifest's file found on --records");
     record_release(&r);

@@ -29,7 +29,7 @@ int main(void)
         printf("bench_records: skipped: ../shared/records not found (the paper records are read from there)\n");
         return 0;
     }
-    struct record_options o = {shared, 0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0};
+    struct record_options o = {shared, 0, RECORD_BASELINE_NONE, NULL, NULL, 0, 0, NULL, 0};
     double best = 1e30, best_read = 0, best_im = 0;
     size_t samples = 0;
     for (int pass = 0; pass < 5; pass++) {
