@@ -84,8 +84,9 @@ static const char reduce_usage[] =
     "                            max_qp,max_unloading,max_lift_mm for limit curves)\n"
     "  --keep-going              a refinement job that fails (a strong motion beyond the\n"
     "                            model) leaves its level out instead of stopping --refine\n"
-    "Exit: 0 ok, 1 a write or gnuplot failed, 2 bad input (a malformed result file is\n"
-    "named FILE:LINE, and nothing is written).\n";
+    "Exit: 0 ok (gnuplot missing: a warning, and a report that says its figures were\n"
+    "not drawn), 1 a write failed or gnuplot failed on a figure, 2 bad input (a malformed\n"
+    "result file is named FILE:LINE, and nothing is written).\n";
 
 static int is_dir(const char *path)
 {

@@ -225,11 +225,14 @@ static int report(const struct queue *q, const struct spool_options *o, const st
     char med[32] = "-";
     if (isfinite(res->median_s))
         snprintf(med, sizeof med, "%.3g s", res->median_s);
-    fprintf(stderr, "run %s: %zu done, %zu failed, %zu interrupted in this run (%.2f s, %d workers,"
-            " median job %s, spooler CPU %.3f s = %.3f ms/job); queue: %zu/%zu done, %zu failed,"
+    char per_job[48] = "";
+    if (ran)
+        snprintf(per_job, sizeof per_job, " = %.3f ms/job", 1e3 * res->cpu_self_s / (double)ran);
+    fprintf(stderr, "run %s: %zu done, %zu failed, %zu interrupted in this run (%.2f s, %d worker%s,"
+            " median job %s, spooler CPU %.3f s%s); queue: %zu/%zu done, %zu failed,"
             " %zu pending, %zu running\n", q->name, res->done, res->failed, res->interrupted,
-            res->elapsed_s, o->jobs, med, res->cpu_self_s,
-            ran ? 1e3 * res->cpu_self_s / (double)ran : 0.0, n[QUEUE_DONE], total, n[QUEUE_FAILED],
+            res->elapsed_s, o->jobs, o->jobs == 1 ? "" : "s", med, res->cpu_self_s, per_job,
+            n[QUEUE_DONE], total, n[QUEUE_FAILED],
             n[QUEUE_PENDING], n[QUEUE_RUNNING]);
     if (res->stopped)
         return error_run("interrupted: %zu running jobs put back to pending; 'railquake run %s'"

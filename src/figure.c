@@ -464,7 +464,7 @@ int figure_draw(struct figure_set *f, const char *out_dir, const char *queue_dir
                    "the report has no figures");
         for (int id = 0; id < FIGURE_COUNT; id++)
             snprintf(f->note[id], sizeof f->note[id],
-                     "not drawn: gnuplot was not found when the report was made");
+                     "gnuplot was not found when the report was made");
         return RQ_OK;
     }
     struct scratch sc;

@@ -195,7 +195,7 @@ int plot_svg_begin(const char *out_dir, const char *file, char *path, char *tmp,
     snprintf(tmp, size, "%s/.%s.tmp.%ld", out_dir, file, (long)getpid());
     if (plot_find_gnuplot(gnuplot, gsize) == 0)
         return 0;
-    snprintf(note, nsize, "not drawn: gnuplot was not found when the report was made");
+    snprintf(note, nsize, "gnuplot was not found when the report was made");
     return 1;
 }
 

@@ -148,8 +148,12 @@ int status_report(struct queue *q, FILE *fp)
     int active = runner_active(q, who, sizeof who);
     long workers = json_long(json, "workers", sysconf(_SC_NPROCESSORS_ONLN));
     free(json);
-    if (active)
-        fprintf(fp, "runner: active (pid host: %s), %ld workers\n", who, workers);
+    long pid = 0;
+    char host[256] = "";
+    if (active && sscanf(who, "%ld %255s", &pid, host) == 2)
+        fprintf(fp, "runner: active (pid %ld on %s), %ld worker%s\n", pid, host, workers, workers == 1 ? "" : "s");
+    else if (active)
+        fprintf(fp, "runner: active (%s), %ld worker%s\n", who, workers, workers == 1 ? "" : "s");
     else
         fprintf(fp, "runner: none\n");
     double med = progress_median_s(js.runtimes, js.n_runtimes);

@@ -72,7 +72,7 @@ RQ_GNUPLOT=/nonexistent/gnuplot rq reduce demo >/dev/null 2>err
 check "missing gnuplot: exit 0" [ $? -eq 0 ]
 check "missing gnuplot: warns" grep -q 'warning: gnuplot not found' err
 check "missing gnuplot: report says the figures were not drawn" \
-    grep -q 'Figure not drawn: not drawn: gnuplot was not found' results/demo/report.html
+    sh -c "grep -q 'Figure not drawn: gnuplot was not found' results/demo/report.html && ! grep -q 'not drawn: not drawn' results/demo/report.html"
 check "missing gnuplot: no stale figure" [ -z "$(ls results/demo/fig_*.svg 2>/dev/null)" ]
 
 # no results at all

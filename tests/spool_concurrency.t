@@ -27,7 +27,7 @@ check "... saying the campaign is being run" grep -q "campaign two is already be
 rq plan jobs/two.campaign >p.out 2>p.err
 check "plan refuses while a runner holds the campaign" sh -c "[ $? -eq 1 ] && grep -q 'is being run' p.err"
 rq status two >st.out 2>&1
-check "status while it runs: the runner is active, with its pid" grep -q "^runner: active (pid host: $a " st.out
+check "status while it runs: the runner is active, with its pid" grep -q "^runner: active (pid $a on " st.out
 "$RQ_BIN" run two -j 2 --wait >c.out 2>&1 &
 c=$!
 wait "$a"
