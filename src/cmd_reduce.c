@@ -318,12 +318,11 @@ static int reduce_option(const struct cli *c, int opt, const char *arg, struct r
                                                    &ro->lim.nlift));
     case OPT_BASIS: {
         enum threshold_index b = THRESHOLD_QP;
-        rc = cli_check(c, threshold_parse_basis(arg, "--basis", &b));
-        if (rc == RQ_OK && !threshold_is_qp_basis(b))
-            rc = cli_error(c, "--basis %s: the headline is a Q/P-type basis (max_qp, max_qp_005,"
-                           " max_qp_2m, max_hp)", arg);
+        if (threshold_parse_basis_quiet(arg, &b) < 0 || !threshold_is_qp_basis(b))
+            return cli_error(c, "--basis '%s': expected max_qp, max_qp_005, max_qp_2m or max_hp "
+                             "(the headline is a Q/P-type basis; dP/P and lift have their limits)", arg);
         ro->lim.ix[0] = b;
-        return rc;
+        return RQ_OK;
     }
     case OPT_AT_PROBABILITY:
         rc = cli_number(c, opt, arg, 0, 1, &ro->frag.probability);

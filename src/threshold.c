@@ -43,13 +43,20 @@ int threshold_is_qp_basis(enum threshold_index ix)
     return ix != THRESHOLD_UNLOADING && ix != THRESHOLD_LIFT;
 }
 
-int threshold_parse_basis(const char *name, const char *what, enum threshold_index *out)
+int threshold_parse_basis_quiet(const char *name, enum threshold_index *out)
 {
     for (int i = 0; i < THRESHOLD_NINDEX; i++)
         if (!strcmp(name, index_names[i])) {
             *out = (enum threshold_index)i;
             return RQ_OK;
         }
+    return RQ_ERR_INPUT;
+}
+
+int threshold_parse_basis(const char *name, const char *what, enum threshold_index *out)
+{
+    if (threshold_parse_basis_quiet(name, out) == RQ_OK)
+        return RQ_OK;
     return error_input("command line", 0, "%s: '%s' is not max_qp, max_unloading, max_qp_005,"
                        " max_qp_2m, max_hp or max_lift_mm", what, name);
 }

@@ -91,8 +91,10 @@ struct threshold_limits {
 };
 /* Is ix a Q/P-type basis (Q/P limits, may be the headline)? */
 int threshold_is_qp_basis(enum threshold_index ix);
-/* The basis named name ("max_qp", ...): 0, or RQ_ERR_INPUT naming what. */
+/* The basis named name ("max_qp", ...): 0, or RQ_ERR_INPUT naming what; _quiet
+ * without a message. */
 int threshold_parse_basis(const char *name, const char *what, enum threshold_index *out);
+int threshold_parse_basis_quiet(const char *name, enum threshold_index *out);
 
 /* The value of index ix in a peaks row (NaN when the row lacks it). */
 double threshold_index_value(const struct peaks *p, enum threshold_index ix);

@@ -63,8 +63,11 @@ check "... not earlier than the raw Q/P's (3.5 pga_g against 4 pga_g)" \
 check "... and the summary says so" grep -q 'warning threshold (State C, max_qp_005 0.20' out
 rq reduce f --basis max_unloading >/dev/null 2>err
 check "--basis max_unloading: exit 2 (the headline is a Q/P-type basis)" [ $? -eq 2 ]
-rq reduce f --basis qp >/dev/null 2>&1
+rq reduce f --basis qp >/dev/null 2>err
 check "--basis qp: exit 2" [ $? -eq 2 ]
+check "... listing only the bases --basis takes (not max_unloading, which it refuses)" \
+    sh -c "grep -q \"expected max_qp, max_qp_005, max_qp_2m or max_hp\" err && ! grep -q 'max_unloading,' err"
+
 # the report: "Threshold bases" and "How sure is this threshold"
 rq reduce f >/dev/null 2>&1
 check "report.html: the bases section, every basis named" \
