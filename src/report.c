@@ -664,8 +664,17 @@ void report_write_html(FILE *fp, const struct report_input *in)
           "<a href=\"peaks.csv\">peaks.csv</a> (one row per job), "
           "<a href=\"thresholds.csv\">thresholds.csv</a>, "
           "<a href=\"superposition.csv\">superposition.csv</a>, "
-          "<a href=\"table6.csv\">table6.csv</a>. A job ID is the letter j and 15 hexadecimal "
-          "digits, so a spreadsheet keeps it as text.</p>\n", fp);
+          "<a href=\"table6.csv\">table6.csv</a>, "
+          "<a href=\"fragility.csv\">fragility.csv</a>", fp);
+    /* the ones cmd_reduce writes only when there is something to put in them */
+    if (in->lc && in->lc->count)
+        fputs(", <a href=\"limitcurve.csv\">limitcurve.csv</a>", fp);
+    if (in->sens && in->sens->count)
+        fputs(", <a href=\"sensitivity.csv\">sensitivity.csv</a>", fp);
+    if (in->sens && in->sens->nsteps)
+        fputs(", <a href=\"steps.csv\">steps.csv</a>", fp);
+    fputs(". A job ID is the letter j and 15 hexadecimal digits, so a spreadsheet keeps it as "
+          "text.</p>\n", fp);
     if (in->set->queue_failed || in->set->queue_unfinished)
         fprintf(fp, "<p class=\"note\"><b>Incomplete campaign:</b> %zu jobs failed and %zu are "
                     "not done (<code>railquake status</code> lists them). Their PGA levels are "

@@ -109,7 +109,10 @@ if command -v gnuplot >/dev/null 2>&1; then
         sh -c "[ \$(grep -o 'sine:5:1 (2d default, vertical_ratio=0)' results/vo/fig_qp_vs_pga.svg | wc -l) -ge 1 ] &&
                [ \$(grep -o 'sine:5:1 (2d default, vertical_ratio=0.5)' results/vo/fig_qp_vs_pga.svg | wc -l) -ge 1 ] &&
                [ \$(grep -o 'sine:5:1[^<]*' results/vo/fig_qp_vs_pga.svg | sort -u | wc -l) -eq 2 ]"
+    check "the report links every spreadsheet written (fragility.csv, limitcurve.csv)" \
+        sh -c "grep -q '<a href=\"fragility.csv\">' results/vo/report.html && grep -q '<a href=\"limitcurve.csv\">' results/vo/report.html && [ -f results/vo/limitcurve.csv ]"
 else
+    ok "# SKIP gnuplot not found"
     ok "# SKIP gnuplot not found"
 fi
 done_testing
