@@ -216,19 +216,32 @@ static const char table_head[] =
     "<th>at base</th><th>at high</th><th>swing (gal)</th></tr>\n";
 
 /* Per record of the set, its largest swing (rows are sorted by falling swing). */
+/* Row i of the per-record table: a record's own Q/P 0.20 row with a swing. */
+static int per_record_row(const struct sensitivity_row *r, enum threshold_index basis)
+{
+    return !r->base->governing && r->base->index == basis &&
+           fabs(r->base->limit - THRESHOLD_WARNING_QP) <= 1e-12 && !isnan(r->swing_gal);
+}
+
 static void per_record(FILE *fp, const struct sensitivity *s, size_t first, size_t last,
                        enum threshold_index basis)
 {
+    size_t shown = 0;
+    for (size_t i = first; i < last; i++)
+        shown += per_record_row(&s->rows[i], basis);
+    if (!shown) {   /* a header alone would read as a table that lost its rows */
+        fputs("<p>Per record, no parameter has a swing: no variation gives a record a Q/P 0.20 "
+              "threshold at both its values (a value whose curve does not reach the limit at "
+              "the levels run has none; a wider PGA grid or <code>extend</code> finds it).</p>\n", fp);
+        return;
+    }
     fputs("<p>Per record, the parameter that moves its own Q/P 0.20 threshold most:</p>\n"
           "<table><tr><th>record</th>", fp);
     fputs(table_head, fp);
     const char *seen = NULL;
     for (size_t i = first; i < last; i++) {
         const struct sensitivity_row *r = &s->rows[i];
-        if (r->base->governing || r->base->index != basis ||
-            fabs(r->base->limit - THRESHOLD_WARNING_QP) > 1e-12 || isnan(r->swing_gal))
-            continue;
-        if (seen && !strcmp(seen, r->base->record))
+        if (!per_record_row(r, basis) || (seen && !strcmp(seen, r->base->record)))
             continue;
         seen = r->base->record;
         table_row(fp, r, 1);

@@ -108,6 +108,22 @@ check "steps.csv: step 0 is the base, steps 1 and 2 the derived files' governing
     sh -c "[ '$(st 0)' = '$(pg models/crh-2d.params)' ] && [ '$(st 1)' = '$(pg jobs/p/params/crh-2d.step1.params)' ] && [ '$(st 2)' = '$(pg jobs/p/params/crh-2d.step2.params)' ] && [ -n '$(st 2)' ]"
 check "the report has the steps section" grep -q 'id="steps"' results/p/report.html
 
+# a high value whose curve never reaches the limit: no swing; the report says so in
+# words, not with a table's header alone
+cat >jobs/nr.campaign <<'EOF2'
+name = nr
+model = 2d
+params = models/crh-2d.params
+records = sine:5:1
+pga_g = 0.02, 0.04
+vary.secondary_lateral_damping_ns_per_m = x0.5, x10
+EOF2
+rq plan jobs/nr.campaign >/dev/null 2>&1 && rq run nr -q >/dev/null 2>&1 && rq reduce nr >/dev/null 2>&1
+check "no variation with a threshold at both values: the report says no parameter has a swing" \
+    grep -q 'Per record, no parameter has a swing' results/nr/report.html
+check "... and shows no per-record table of a header alone" \
+    sh -c "! grep -q 'the parameter that moves its own Q/P 0.20 threshold most' results/nr/report.html"
+
 bad() {
     printf 'name = b\nmodel = 2d\nparams = models/crh-2d.params\nrecords = sine:5:1\npga_g = 0.05\n%s\n' "$1" >jobs/b.campaign
     rq plan --dry-run jobs/b.campaign >/dev/null 2>b.err
