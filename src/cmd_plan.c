@@ -32,13 +32,13 @@
 #include <unistd.h>
 
 static const char plan_usage[] =
-    "usage: railquake plan CAMPAIGN.campaign [--dry-run] [--prune]\n"
+    "usage: railquake plan CAMPAIGN.campaign [-n|--dry-run] [--prune]\n"
     "\n"
     "Expands the campaign's grid into jobs/NAME/queue/pending/ID.job (ID: a hash of the\n"
     "job's keys, its parameter file's content and the solver version).\n"
-    "  --dry-run  write nothing; say per job: done, or will run and why\n"
-    "             (new, failed k times, interrupted, output missing)\n"
-    "  --prune    move stale jobs (in the queue, no longer in the campaign) to stale/\n"
+    "  -n, --dry-run  write nothing; say per job: done, or will run and why\n"
+    "                 (new, failed k times, interrupted, output missing)\n"
+    "  --prune        move stale jobs (in the queue, no longer in the campaign) to stale/\n"
     "Exit: 0 ok, 1 I/O error or a runner holds the campaign, 2 bad campaign file.\n";
 
 struct plan {

@@ -51,7 +51,7 @@ check "  with 2 workers" grep -q "2 workers" "$err"
 for form in "-j 1" "--jobs=1" "--jobs 1" "--jobs=1 --no-wait"; do
     # shellcheck disable=SC2086
     rq run j $form 2>"$err"
-    check "run NAME $form exits 0 with 1 worker" grep -q " 1 workers" "$err"
+    check "run NAME $form exits 0 with 1 worker" grep -q " 1 worker," "$err"
 done
 rq plan --dry-run jobs/j.campaign >"$out" 2>&1
 check "plan --dry-run after the verb" [ $? -eq 0 ]
