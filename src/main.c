@@ -62,6 +62,9 @@ static int unknown_verb(const char *name)
     const char *near = suggest_closest(name, names, n);
     if (near)
         error_input("command line", 0, "unknown verb '%s' (did you mean '%s'?)", name, near);
+    else if (name[0] == '-')
+        error_input("command line", 0, "unknown verb '%s': the verb comes first, its options "
+                    "anywhere after it (railquake run demo %s)", name, name);
     else
         error_input("command line", 0, "unknown verb '%s'", name);
     fputs("See 'railquake --help' for the verbs.\n", stderr);

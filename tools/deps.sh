@@ -60,7 +60,10 @@ missing_of() {
 missing=$(missing_of $need)
 # shellcheck disable=SC2086
 optional_missing=$(missing_of $optional)
-[ -z "$missing$optional_missing" ] && exit 0
+if [ -z "$missing$optional_missing" ]; then
+    [ "$mode" = dry-run ] && echo "deps: nothing to install (every package is there)"
+    exit 0
+fi
 sudo=""
 [ "$(id -u)" -ne 0 ] && sudo="sudo"
 # The services among what will be installed.
