@@ -87,8 +87,9 @@ int solver_check_motion(struct job *job, double *motion_s);
  * calls it for every grid point, so a job the run would refuse is refused at the
  * campaign's line. */
 int solver_check_limits(struct job *job, double motion_s);
-int solver_check_limits_2d(struct job *job, double motion_s);
-int solver_check_limits_3d(struct job *job, double motion_s);
+/* The models' own: the job's keys read and its run's limits into *lim. */
+int solver_limits_2d(struct job *job, double motion_s, struct solver_limits *lim);
+int solver_limits_3d(struct job *job, double motion_s, struct solver_limits *lim);
 int solver_check_params_3d(struct job *job);
 int solver_read_keys_2d(struct job *job);
 int solver_read_keys_3d(struct job *job);

@@ -358,14 +358,13 @@ static struct solver_limits limits_of(const struct job *job, const struct keys2d
                                   k->history_dt_s, t_end, history};
 }
 
-int solver_check_limits_2d(struct job *job, double motion_s)
+int solver_limits_2d(struct job *job, double motion_s, struct solver_limits *lim)
 {
     struct keys2d k;
     int rc = read_keys(job, &k);
-    if (rc < 0)
-        return rc;
-    struct solver_limits lim = limits_of(job, &k, motion_s, 0);
-    return solver_keys_limits(&job->keys, &lim);
+    if (rc == RQ_OK)
+        *lim = limits_of(job, &k, motion_s, 0);
+    return rc;
 }
 
 int solver_check_params_2d(struct job *job)

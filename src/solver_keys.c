@@ -144,9 +144,11 @@ int solver_check_keys(struct job *job)
 
 int solver_check_limits(struct job *job, double motion_s)
 {
-    return !strcmp(job->model, "2d")   ? solver_check_limits_2d(job, motion_s)
-           : !strcmp(job->model, "3d") ? solver_check_limits_3d(job, motion_s)
-                                       : RQ_OK;
+    struct solver_limits lim;
+    int rc = !strcmp(job->model, "2d")   ? solver_limits_2d(job, motion_s, &lim)
+             : !strcmp(job->model, "3d") ? solver_limits_3d(job, motion_s, &lim)
+                                         : 1;   /* model=test: no limits */
+    return rc == RQ_OK ? solver_keys_limits(&job->keys, &lim) : rc > 0 ? RQ_OK : rc;
 }
 
 int solver_check_params(struct job *job)
