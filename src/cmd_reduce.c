@@ -196,6 +196,10 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
            s->count, n[0], n[1], n[2], t->curves);
     if (s->stale)
         printf("%zu results of stale jobs (in the queue's stale/) left out\n", s->stale);
+    if (s->replaced)
+        error_warn("%zu results left out: the campaign was planned again after their inputs "
+                   "changed (a manifest or params file), and their grid points wait for the new "
+                   "jobs ('railquake run %s'; plan --prune moves the old ones to stale/)", s->replaced, p->name);
     if (s->old_ids)
         printf("%zu results under old all-hex IDs left out (plan and run the campaign again:"
                " its jobs now have 'j' IDs)\n", s->old_ids);
@@ -426,8 +430,11 @@ int cmd_reduce(int argc, char **argv)
     if (rc < 0)
         goto done;
     if (set.count == 0) {
-        rc = error_input(paths.jobs, 0, "no job results (*.csv); run 'railquake run %s' first",
-                         paths.name);
+        rc = set.replaced ? error_input(paths.jobs, 0, "every result (%zu) is of a job planned again "
+                                        "since its inputs changed; run 'railquake run %s' first",
+                                        set.replaced, paths.name)
+                          : error_input(paths.jobs, 0, "no job results (*.csv); run 'railquake run "
+                                        "%s' first", paths.name);
         goto done;
     }
     reduce_sort(&set);

@@ -196,9 +196,30 @@ static int read_job_keys(struct reduce_row *row, const char *queue_dir, char **s
     return RQ_OK;
 }
 
-/* The State C grid point of a job file that has no result (failed, or not run yet) into
- * s->missing; other jobs (States A, B, no PGA) are not levels of a curve. */
-static int add_missing(struct reduce_set *s, const char *path)
+/* The grid points of the jobs without a result (failed, or not run yet). */
+struct queued {
+    struct reduce_row *rows;
+    size_t count, alloc;
+};
+
+static int push_row(struct reduce_row **rows, size_t *count, size_t *alloc, const struct reduce_row *r)
+{
+    if (*count == *alloc) {
+        size_t na = *alloc ? 2 * *alloc : 16;
+        struct reduce_row *m = realloc(*rows, na * sizeof *m);
+        if (!m)
+            return error_run("out of memory");
+        *rows = m;
+        *alloc = na;
+    }
+    (*rows)[(*count)++] = *r;
+    return RQ_OK;
+}
+
+/* The grid point of a job file that has no result (failed, or not run yet) into q, and
+ * into s->missing when it is a State C level (States A, B, no PGA are not levels of a
+ * curve). */
+static int add_missing(struct reduce_set *s, struct queued *q, const char *path)
 {
     struct kvfile kv = {0};
     struct reduce_row row;
@@ -212,31 +233,55 @@ static int add_missing(struct reduce_set *s, const char *path)
     kvfile_get_string(&kv, "state", &state, 0);
     kvfile_get_string(&kv, "record", &record, 0);
     kvfile_get_string(&kv, "params", &params, 0);
+    const char *seed = NULL;
+    kvfile_get_string(&kv, "seed", &seed, 0);
+    row.p.speed_kmh = 0.0;
     if ((rc = kvfile_get_double(&kv, "pga_g", &pga_g, 0)) < 0 ||
         (rc = kvfile_get_double(&kv, "pga_gal", &pga_gal, 0)) < 0 ||
+        (rc = kvfile_get_double(&kv, "speed_kmh", &row.p.speed_kmh, 0)) < 0 ||
         (rc = job_options(&kv, path, row.options, sizeof row.options)) < 0)
         goto done;
     snprintf(row.p.model, sizeof row.p.model, "%s", model);
     snprintf(row.p.state, sizeof row.p.state, "%s", state ? state : "C");   /* 2D: State C */
     snprintf(row.p.record, sizeof row.p.record, "%s", record);
     snprintf(row.params, sizeof row.params, "%s", params ? params : "");
+    snprintf(row.seed, sizeof row.seed, "%s", seed ? seed : "");
+    const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    snprintf(row.p.job_id, sizeof row.p.job_id, "%.*s", (int)strcspn(base, "."), base);
     row.p.pga_gal = !isnan(pga_gal) ? pga_gal : pga_g * REDUCE_GAL_PER_G;
-    if (strcmp(row.p.state, "C") || isnan(row.p.pga_gal))
-        goto done;
-    if (s->n_missing == s->missing_alloc) {
-        size_t na = s->missing_alloc ? 2 * s->missing_alloc : 16;
-        struct reduce_row *m = realloc(s->missing, na * sizeof *m);
-        if (!m) {
-            rc = error_run("out of memory");
-            goto done;
-        }
-        s->missing = m;
-        s->missing_alloc = na;
-    }
-    s->missing[s->n_missing++] = row;
+    rc = push_row(&q->rows, &q->count, &q->alloc, &row);
+    if (rc == RQ_OK && !strcmp(row.p.state, "C") && !isnan(row.p.pga_gal))
+        rc = push_row(&s->missing, &s->n_missing, &s->missing_alloc, &row);
 done:
     kvfile_release(&kv);
     return rc;
+}
+
+/* The same grid point: set, record, state, speed, PGA and seed (the job's ID aside). */
+static int same_point(const struct reduce_row *a, const struct reduce_row *b)
+{
+    return reduce_same_curve(a, b) && !strcmp(a->p.state, b->p.state) &&
+           a->p.speed_kmh == b->p.speed_kmh && !strcmp(a->seed, b->seed) &&
+           (a->p.pga_gal == b->p.pga_gal || (isnan(a->p.pga_gal) && isnan(b->p.pga_gal)));
+}
+
+/* Results whose grid point a queued job of another ID holds: the campaign was planned
+ * again after their inputs changed (a manifest's cut, a params file; plan keeps the old
+ * job in done/ without --prune), so they are not this campaign's and are left out: the
+ * level shows as missing until the new job runs, never an old number in its place. */
+static void drop_replaced(struct reduce_set *s, const struct queued *q)
+{
+    size_t kept = 0;
+    for (size_t i = 0; i < s->count; i++) {
+        int old = 0;
+        for (size_t k = 0; k < q->count && !old; k++)
+            old = same_point(&s->rows[i], &q->rows[k]) && strcmp(s->rows[i].p.job_id, q->rows[k].p.job_id);
+        if (old)
+            s->replaced++;
+        else
+            s->rows[kept++] = s->rows[i];
+    }
+    s->count = kept;
 }
 
 /* An ID of the versions before 'j' IDs: 16 lowercase hex digits. */
@@ -251,6 +296,7 @@ int reduce_collect(struct reduce_set *s, const char *jobs_dir, const char *queue
     char **files = NULL, **subs = NULL;
     size_t nfiles = 0, nsubs = 0;
     struct reduce_set got = {0};
+    struct queued q = {0};
     int rc = list_dir(jobs_dir, ".csv", &files, &nfiles);
     if (rc < 0)
         goto fail;
@@ -303,7 +349,7 @@ int reduce_collect(struct reduce_set *s, const char *jobs_dir, const char *queue
         for (size_t k = 0; k < njobs && rc == RQ_OK; k++) {
             char path[4200];
             snprintf(path, sizeof path, "%s/%s", dir, jobs[k]);
-            rc = add_missing(&got, path);
+            rc = add_missing(&got, &q, path);
         }
         free_names(jobs, njobs);
         if (rc < 0)
@@ -313,11 +359,14 @@ int reduce_collect(struct reduce_set *s, const char *jobs_dir, const char *queue
         else
             got.queue_unfinished += njobs;
     }
+    drop_replaced(&got, &q);
+    free(q.rows);
     free_names(files, nfiles);
     free_names(subs, nsubs);
     *s = got;
     return RQ_OK;
 fail:
+    free(q.rows);
     free_names(files, nfiles);
     free_names(subs, nsubs);
     reduce_release(&got);

@@ -35,6 +35,8 @@ struct reduce_set {
     size_t with_job_file;   /* rows whose job file was found */
     size_t stale;           /* results skipped: their job is in stale/ */
     size_t old_ids;         /* results skipped: named by an all-hex ID (before 'j' IDs) */
+    size_t replaced;        /* results skipped: a queued job of another ID has their grid
+                             * point (a replan after their manifest or params changed) */
     size_t queue_failed;    /* jobs in the queue's failed/: levels missing from curves */
     size_t queue_unfinished;/* jobs in pending/ or running/ */
     /* The State C jobs among those, from their job files (keys, no peaks: pga_gal, model,

@@ -21,7 +21,13 @@ EOF2
 rq plan jobs/s.campaign >/dev/null && rq run s --quiet >/dev/null 2>&1
 check "first plan: 2 results" [ "$(ls results/s/jobs | wc -l)" -eq 2 ]
 sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15500/' "$RQ_TOP/models/crh-2d.params" >models/crh-2d.params
-rq plan jobs/s.campaign >/dev/null 2>&1 && rq run s --quiet >/dev/null 2>&1
+rq plan jobs/s.campaign >/dev/null 2>&1
+# between the plan and the run the old results are not this campaign's: they are left
+# out (the new jobs' levels are missing), never reduced in their place
+rq reduce s >between.out 2>between.err
+check "planned again, not run: reduce refuses (exit 2): every result is of a replaced job" \
+    sh -c "[ $? -eq 2 ] && grep -q 'every result (2) is of a job planned again since its inputs changed' between.err"
+rq run s --quiet >/dev/null 2>&1
 check "planned again after the params changed: 4 results" [ "$(ls results/s/jobs | wc -l)" -eq 4 ]
 rq reduce s >reduce.out 2>reduce.err
 check "reduce refuses the mixture (exit 2)" [ $? -eq 2 ]
@@ -30,4 +36,22 @@ rq plan --prune jobs/s.campaign >/dev/null 2>&1
 rq reduce s >reduce.out 2>reduce.err
 check "after plan --prune: reduce exits 0" [ $? -eq 0 ]
 check "... with the new results alone (header + 2 rows)" [ "$(wc -l <results/s/peaks.csv)" -eq 3 ]
+# a manifest changed: only its record's jobs are planned anew; until they run their old
+# results are left out, the other record's results reduced as they are
+awk 'BEGIN { for (k = 0; k <= 300; k++) printf "%.2f %.6f\n", k * 0.01, (k < 200) * 0.3 * sin(6.283185307179586 * k * 0.01) }' >w.dat
+printf 'file = w.dat\nunits = g\nduration_s = 2\n' >w.rec
+cat >jobs/m.campaign <<'EOF2'
+name = m
+model = 2d
+records = sine:3:1, w.rec
+pga_g = 0.02, 0.04
+EOF2
+rq plan jobs/m.campaign >/dev/null && rq run m --quiet >/dev/null 2>&1
+printf 'file = w.dat\nunits = g\nduration_s = 3\n' >w.rec
+rq plan jobs/m.campaign >/dev/null 2>&1
+rq reduce m >half.out 2>half.err
+check "a manifest changed, not run again: reduce exits 0 with the other record's 2 results" \
+    sh -c "[ $? -eq 0 ] && [ \$(wc -l <results/m/peaks.csv) -eq 3 ] && ! grep -q 'w.rec' results/m/peaks.csv"
+check "... warning that the 2 results of the changed manifest were left out" \
+    grep -q 'warning: 2 results left out: the campaign was planned again after their inputs changed' half.err
 done_testing
