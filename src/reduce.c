@@ -260,9 +260,11 @@ done:
 /* The same grid point: set, record, state, speed, PGA and seed (the job's ID aside). */
 static int same_point(const struct reduce_row *a, const struct reduce_row *b)
 {
-    return reduce_same_curve(a, b) && !strcmp(a->p.state, b->p.state) &&
-           a->p.speed_kmh == b->p.speed_kmh && !strcmp(a->seed, b->seed) &&
-           (a->p.pga_gal == b->p.pga_gal || (isnan(a->p.pga_gal) && isnan(b->p.pga_gal)));
+    /* the numbers first: most pairs differ there (a campaign half run compares every
+     * result with every job still queued) */
+    return (a->p.pga_gal == b->p.pga_gal || (isnan(a->p.pga_gal) && isnan(b->p.pga_gal))) &&
+           a->p.speed_kmh == b->p.speed_kmh && !strcmp(a->p.state, b->p.state) &&
+           !strcmp(a->seed, b->seed) && reduce_same_curve(a, b);
 }
 
 /* Results whose grid point a queued job of another ID holds: the campaign was planned
