@@ -17,6 +17,33 @@ static int same_set(const struct reduce_row *x, const struct reduce_row *y)
     return reduce_set_cmp(x, y) == 0;
 }
 
+/* options less the motion's own words (vertical=, vertical_ratio=): State B runs
+ * without the earthquake, so its job carries none of them (campaign.h) */
+static void options_of_track(const char *options, char *out, size_t size)
+{
+    size_t n = 0;
+    out[0] = '\0';
+    for (const char *w = options; *w;) {
+        size_t len = strcspn(w, " ");
+        int motion = !strncmp(w, "vertical=", 9) || !strncmp(w, "vertical_ratio=", 15);
+        if (!motion && n + len + 2 <= size) {
+            n += (size_t)snprintf(out + n, size - n, "%s%.*s", n ? " " : "", (int)len, w);
+        }
+        w += len;
+        while (*w == ' ')
+            w++;
+    }
+}
+
+/* The B of an A: the same vehicle and solver but for the earthquake's own options. */
+static int same_set_for_b(const struct reduce_row *b, const struct reduce_row *a)
+{
+    char ob[sizeof b->options], oa[sizeof a->options];
+    options_of_track(b->options, ob, sizeof ob);
+    options_of_track(a->options, oa, sizeof oa);
+    return !strcmp(b->p.model, a->p.model) && !strcmp(b->params, a->params) && !strcmp(ob, oa);
+}
+
 static const struct reduce_row *find_c(const struct reduce_set *s, const struct reduce_row *a)
 {
     const struct reduce_row *best = NULL;
@@ -36,7 +63,7 @@ static const struct reduce_row *find_b(const struct reduce_set *s, const struct 
     const struct reduce_row *best = NULL;
     for (size_t i = 0; i < s->count; i++) {
         const struct reduce_row *r = &s->rows[i];
-        if (strcmp(r->p.state, "B") || !same_set(r, a) ||
+        if (strcmp(r->p.state, "B") || !same_set_for_b(r, a) ||
             !same_level(r->p.speed_kmh, a->p.speed_kmh))
             continue;
         if (r->seed[0] && a->seed[0] && strcmp(r->seed, a->seed))

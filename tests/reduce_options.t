@@ -101,6 +101,31 @@ check "two tracks: the headline's two sets read apart (', track=fe' and ', track
     sh -c "grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=fe:' results/tr/report.html && grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=lumped:' results/tr/report.html"
 check "... and so do the summary's lines" \
     sh -c "grep -q 'warning threshold (State C, Q/P 0.20, track=fe)' tr.out && grep -q 'warning threshold (State C, Q/P 0.20, track=lumped)' tr.out"
+# vertical shaking on A and C: B (no earthquake) carries no vertical option, yet is the B
+# of both the A without and the A with it (the superposition check was empty)
+mkdir -p results/vz/jobs jobs/vz/queue/done
+n=100
+for vr in "" "vertical_ratio = 0.5"; do
+    for st in C B A; do
+        [ $st = B ] && [ -n "$vr" ] && continue
+        n=$((n + 1))
+        id=$(printf 'j%015x' $n)
+        case $st in
+            C) rec=x.rec g=0.1 gal=98.0665 v=0 qp=1 seed="" ;;
+            B) rec="" g="" gal="" v=300 qp=2 seed="seed = 1" ;;
+            A) rec=x.rec g=0.1 gal=98.0665 v=300 qp=3 seed="seed = 1" ;;
+        esac
+        printf 'job_id,model,state,record,pga_g,pga_gal,speed_kmh,max_qp,max_unloading\r\n%s,3d,%s,%s,%s,%s,%s,0.%s,0\r\n' \
+            "$id" $st "$rec" "$g" "$gal" $v $qp >results/vz/jobs/$id.csv
+        v_line=$vr
+        [ $st = B ] && v_line=""
+        printf 'model = 3d\nstate = %s\n%s\n%s\n' $st "$v_line" "$seed" >jobs/vz/queue/done/$id.job
+    done
+done
+rq reduce vz >vz.out 2>&1
+check "vertical shaking: two A, B, C sets, the one B shared (not an empty check)" grep -q '^superposition: 2 A, B, C sets' vz.out
+check "... the vertical set's row names its option" grep -q ',vertical_ratio=0.5' results/vz/superposition.csv
+
 # a solver-option axis: one curve per option in the Q/P figure, named by its option
 if command -v gnuplot >/dev/null 2>&1; then
     printf 'name = vo\nmodel = 2d\nrecords = sine:5:1\npga_g = 0.01:0.01:0.03\nsolver.vertical_ratio = 0, 0.5\n' >jobs/vo.campaign
