@@ -8,6 +8,11 @@
 #define LN_SQRT_2PI 0.91893853320467274178 /* ln sqrt(2 pi) */
 #define MAX_ITER 100
 #define MAX_HALVINGS 40
+/* A fit whose probit moves by less than this over the data's range of ln IM (the fitted
+ * probability by under 4 %) holds no median: the same share reaches the limit at every
+ * level (one motion over it from the lowest, one never), and the likelihood climbs as
+ * beta grows without bound (a beta of 6e15 was reported as fitted). No fit. */
+#define MIN_PROBIT_SPAN 0.1
 
 double fragility_norm_cdf(double u) { return 0.5 * erfc(-u / SQRT_2); }
 
@@ -164,7 +169,7 @@ void fragility_fit_mle(const struct fragility_point *pts, size_t n, struct fragi
             break;
     }
     double det = h[0] * h[2] - h[1] * h[1];
-    if (!(b > 0) || !(det > 0) || it > MAX_ITER)
+    if (!(b > 0) || !(det > 0) || it > MAX_ITER || b * (tmax - tmin) < MIN_PROBIT_SPAN)
         return; /* FRAGILITY_NO_FIT */
     out->status = FRAGILITY_OK;
     out->beta = 1.0 / b;

@@ -18,7 +18,8 @@
  * The maximum does not exist when the outcomes are separated (every trial below some
  * IM failed to reach, every one above reached): b grows without bound, and the fit
  * reports FRAGILITY_SEPARATED with the median where the outcomes switch. All outcomes
- * 0 or all 1, or fewer than two distinct IM values, is FRAGILITY_NO_FIT.
+ * 0 or all 1, fewer than two distinct IM values, or a flat share (the same share
+ * reaching at every level: beta grows without bound) is FRAGILITY_NO_FIT.
  * Standard errors come from the observed information (the inverse of minus the Hessian
  * of ln L at the maximum), carried to ln theta and beta by the delta method. */
 #ifndef RQ_FRAGILITY_H

@@ -136,6 +136,14 @@ static void test_no_fit(void)
     fragility_fit_mle(one, 1, &f);
     ok(f.status == FRAGILITY_NO_FIT, "one stripe: no fit");
     ok(isnan(fragility_im_at(&f, 0.05)), "no fit: no IM at a probability");
+    /* the same share reaching at every level (one motion over the limit from the lowest,
+     * one never): the likelihood grows as beta -> infinity; no median to report */
+    struct fragility_point flat[4] = {{0.1, 2, 1}, {0.2, 2, 1}, {0.3, 2, 1}, {0.4, 2, 1}};
+    fragility_fit_mle(flat, 4, &f);
+    ok(f.status == FRAGILITY_NO_FIT && isnan(f.beta), "a flat share (1 of 2 at every level): no fit (beta %g)", f.beta);
+    struct fragility_point wide[3] = {{0.1, 20, 8}, {0.2, 20, 10}, {0.3, 20, 12}};
+    fragility_fit_mle(wide, 3, &f);
+    ok(f.status == FRAGILITY_OK && f.beta > 2, "8, 10, 12 of 20 over a factor 3 of PGA: a (wide) fit, beta %g", f.beta);
 }
 
 int main(void)
