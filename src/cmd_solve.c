@@ -38,6 +38,18 @@ static const struct cli_option solve_options[] = {
     {"out", OPT_OUT, "FILE"}, {"history", OPT_HISTORY, "FILE"},
     {"reproducible", OPT_REPRODUCIBLE, NULL}, {0}};
 
+/* A job file named ID.job (as the queue names them) whose inputs now give another ID. */
+static int check_planned_id(const char *path, const char *id)
+{
+    const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    size_t n = strlen(base);
+    if (n != 20 || strcmp(base + 16, ".job") || !job_id_valid(base, 16) || !strncmp(base, id, 16))
+        return RQ_OK;
+    return error_input(path, 0, "its inputs changed since it was planned (its params file, record "
+                       "manifest or the solver version now make it job %s): plan the campaign "
+                       "again, which queues that job and reports this one stale", id);
+}
+
 int cmd_solve(int argc, char **argv)
 {
     const char *out_path = NULL, *history = NULL, *job_path = NULL, *arg;
@@ -81,6 +93,11 @@ int cmd_solve(int argc, char **argv)
     peaks.pga_gal = job.pga_g * 100.0 * RQ_G_M_S2;
     peaks.speed_kmh = job.speed_kmh;
     peaks.duration_s = job.duration_s;
+    /* a queued job file is named by the ID its inputs gave when it was planned: inputs
+     * that changed since (a params file, a manifest, the solver) would give a result under
+     * a name it does not have */
+    if (job_path && (rc = check_planned_id(job_path, job.id)) < 0)
+        goto done;
     /* every key known before any work: a misspelt one is not found after the run */
     if ((rc = solver_check_keys(&job)) < 0)
         goto done;

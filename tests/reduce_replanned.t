@@ -54,4 +54,21 @@ check "a manifest changed, not run again: reduce exits 0 with the other record's
     sh -c "[ $? -eq 0 ] && [ \$(wc -l <results/m/peaks.csv) -eq 3 ] && ! grep -q 'w.rec' results/m/peaks.csv"
 check "... warning that the 2 results of the changed manifest were left out" \
     grep -q 'warning: 2 results left out: the campaign was planned again after their inputs changed' half.err
+# a queued job whose params file changed before it ran (not planned again): the run
+# refuses it (exit 2, final) instead of writing a result under a name its inputs no
+# longer give
+cat >jobs/q.campaign <<'EOF2'
+name = q
+model = 2d
+params = models/crh-2d.params
+records = sine:3:1
+pga_g = 0.02
+EOF2
+rq plan jobs/q.campaign >/dev/null 2>&1
+sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 16000/' "$RQ_TOP/models/crh-2d.params" >models/crh-2d.params
+rq run q --quiet >/dev/null 2>q.err
+check "a job whose params changed after plan: the run fails it (exit 1), no result under its name" \
+    sh -c "[ $? -eq 1 ] && [ -z \"\$(ls results/q/jobs 2>/dev/null)\" ] && [ \$(ls jobs/q/queue/failed | wc -l) -eq 1 ]"
+check "... its log says its inputs changed and to plan again" \
+    sh -c "grep -q 'its inputs changed since it was planned.*plan the campaign again' jobs/q/logs/*.log"
 done_testing
