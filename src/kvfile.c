@@ -197,8 +197,11 @@ int kvfile_read(struct kvfile *kv, const char *path)
     return rc;
 }
 
-/* A required key absent: at the line of the file's key closest to it when one is close
- * (a misspelling: 'bogie_mas_kg' for 'bogie_mass_kg'), else at the file. */
+/* A required key absent: at the line of the file's key closest to it when one is a
+ * misspelling of it (at most MISSPELT_EDITS edits: 'bogie_mas_kg' for 'bogie_mass_kg';
+ * 'rail_profile', four from 'wheel_profile', is a key of its own not read yet), else at
+ * the file. */
+#define MISSPELT_EDITS 2
 static int missing_key(const struct kvfile *kv, const char *key)
 {
     const struct kv_entry *near = NULL;
@@ -206,7 +209,7 @@ static int missing_key(const struct kvfile *kv, const char *key)
     for (size_t i = 0; i < kv->count; i++) {
         const char *name = kv->entries[i].key;
         size_t d = suggest_distance(key, name);
-        if (!kv->entries[i].used && d < best && suggest_closest(key, &name, 1)) {
+        if (!kv->entries[i].used && d < best && d <= MISSPELT_EDITS && suggest_closest(key, &name, 1)) {
             best = d;
             near = &kv->entries[i];
         }

@@ -317,7 +317,9 @@ int textfile_check_writable(const char *path)
     const char *dir = dirname(copy);
     struct stat st;
     int rc = RQ_OK;
-    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+    if (stat(dir, &st) != 0)
+        rc = error_run("cannot write %s: %s: %s", path, dir, strerror(errno));
+    else if (!S_ISDIR(st.st_mode))
         rc = error_run("cannot write %s: %s is not a directory", path, dir);
     else if (access(dir, W_OK | X_OK) != 0)
         rc = error_run("cannot write %s: %s: %s", path, dir, strerror(errno));

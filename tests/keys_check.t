@@ -154,6 +154,12 @@ line=$(grep -n '^wheel_profile' prof.params | cut -d: -f1)
 rq solve model=2d params=prof.params record=sine:5:2 pga_g=0.01 >/dev/null 2>e
 check "a params file's missing wheel profile is bad input at that line ($line)" \
     sh -c "[ $? -eq 2 ] && grep -q '^prof.params:$line: error: wheel_profile = models/profiles/nosuch.prof: cannot read' e"
+check "a stochastic site that is not there: at the records line" \
+    plan_refused site 'model = 2d\nrecords = stochastic:records/nope.site:1\npga_g = 0.01\n' "^jobs/site.campaign:2: .*site file 'records/nope.site' not found"
+sed 's|^wheel_profile |whee_profile_unused |' "$RQ_TOP/models/crh-2d.params" >noprof.params
+rq solve model=2d params=noprof.params record=sine:5:2 pga_g=0.01 >/dev/null 2>e
+check "a params file without wheel_profile: missing, with no other key named as meant" \
+    sh -c "[ $? -eq 2 ] && grep -q \"missing key 'wheel_profile'\" e && ! grep -q \"is 'rail_profile' here meant\" e"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]

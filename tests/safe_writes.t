@@ -64,7 +64,7 @@ check "worker --list with 16 non-hex characters: exit 2" [ $? -eq 2 ]
 # (a job that would never end shows it: the refusal comes at once)
 timeout 60 "$RQ_BIN" solve --out "$RQ_TMP/no/such/dir/x.csv" model=test pga_g=0.1 test_mode=hang >o 2>e
 check "solve --out into a missing directory: exit 1 before any work (a hanging job not started)" \
-    sh -c "[ $? -eq 1 ] && grep -q 'cannot write .*no/such/dir/x.csv: .* is not a directory' e"
+    sh -c "[ $? -eq 1 ] && grep -q 'cannot write .*no/such/dir/x.csv: .*: No such file or directory' e"
 timeout 60 "$RQ_BIN" solve --history "$RQ_TMP/no/h.csv" model=test pga_g=0.1 test_mode=hang >o 2>e
 check "... and --history likewise" sh -c "[ $? -eq 1 ] && grep -q 'cannot write .*no/h.csv' e"
 done_testing
