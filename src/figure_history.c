@@ -168,9 +168,10 @@ static int draw_one(struct figure_set *f, const char *scratch, const char *queue
     struct figure_history *h = &f->hist[f->nhist];
     const struct reduce_row *r = governing_job(s, g);
     char job[4200], hist[4200], out[4200], dat[4200], gpp[4200];
-    snprintf(h->title, sizeof h->title, "%s%s%s: %s, %.1f gal (the first level reaching "
-             "Q/P 0.20), State C", g->model, g->params[0] ? " " : "", g->params,
-             r ? r->p.record : g->record, r ? r->p.pga_gal : g->c.pga_gal);
+    const char *opts = g->options ? g->options : "";
+    snprintf(h->title, sizeof h->title, "%s%s%.120s%s%.120s: %.120s, %.1f gal (the first level "
+             "reaching Q/P 0.20), State C", g->model, g->params[0] ? " " : "", g->params,
+             opts[0] ? ", " : "", opts, r ? r->p.record : g->record, r ? r->p.pga_gal : g->c.pga_gal);
     if (!r || !queue_dir) {
         snprintf(h->note, sizeof h->note, "no job of the governing record at that level");
         f->nhist++;

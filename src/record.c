@@ -357,8 +357,9 @@ static int manifest_reading(struct kvfile *kv, const char **format, const char *
     return RQ_OK;
 }
 
-/* The paper's cut [start_s, start_s + duration_s] lies within the data file: a cut past
- * its end would run a shorter window than the manifest says, with no word of it (a job's
+/* The paper's cut [start_s, start_s + duration_s] lies within the data file and starts on
+ * one of its samples: a cut past its end, or from between two samples, would run another
+ * window than the manifest says, with no word of it (a job's
  * own duration_s past the end runs on with the ground at rest, and the row says so). Half a
  * step of slack for a cut given to the file's last printed time. */
 static int manifest_cut_within(const struct record *r, const struct kvfile *kv, const char *mpath)
@@ -368,6 +369,11 @@ static int manifest_cut_within(const struct record *r, const struct kvfile *kv, 
     if (start && !(r->cut_start_s < end))
         return error_input(mpath, start->line, "start_s = %g s is past the record's end (%g s)",
                            r->cut_start_s, end);
+    double k = r->cut_start_s / r->dt_s;
+    if (start && fabs(k - round(k)) > 1e-6)
+        return error_input(mpath, start->line, "start_s = %g s is not on the file's samples (dt "
+                           "%g s): the cut would start at %g s", r->cut_start_s, r->dt_s,
+                           ceil(k - 1e-6) * r->dt_s);
     if (cut && r->cut_start_s + r->cut_s > end + 0.5 * r->dt_s)
         return error_input(mpath, cut->line,
                            "duration_s = %g s from %g s runs past the record's end (%g s): the "

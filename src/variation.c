@@ -4,6 +4,7 @@
 #include "error.h"
 #include "rng.h"
 #include "strlist.h"
+#include "suggest.h"
 #include "textfile.h"
 
 #include <ctype.h>
@@ -185,6 +186,21 @@ static int resolve(const struct variation *v, const char *spec, const char *base
         snprintf(out, size, "%s", spec);
     }
     return RQ_OK;
+}
+
+/* The key of kv closest to name (suggest.h) into out, or "" when none is close. */
+static void closest_key(const struct kvfile *kv, const char *name, char *out, size_t size)
+{
+    const char **keys = malloc((kv->count ? kv->count : 1) * sizeof *keys);
+    out[0] = '\0';
+    if (!keys)
+        return;
+    for (size_t k = 0; k < kv->count; k++)
+        keys[k] = kv->entries[k].key;
+    const char *best = suggest_closest(name, keys, kv->count);
+    if (best)
+        snprintf(out, size, "%s", best);
+    free(keys);
 }
 
 /* ---- derived files ---------------------------------------------------------------------- */
@@ -512,13 +528,17 @@ int variation_expand(const struct variation_set *vs, const char *campaign, const
     if (rc == RQ_OK)
         csv_end_row(x.table);
     size_t used[VARIATION_MAX] = {0};
+    char near[VARIATION_MAX][128] = {{0}};   /* a base's key closest to an unknown name */
     for (size_t i = 0; i < *n && rc == RQ_OK; i++) {
         struct base b;
         rc = base_load(&b, (*params)[i]);
         if (rc == RQ_OK)
             rc = push_params(&x, (*params)[i]);
-        for (size_t v = 0; v < vs->count && rc == RQ_OK; v++)
+        for (size_t v = 0; v < vs->count && rc == RQ_OK; v++) {
             used[v] += kvfile_find(&b.kv, vs->v[v].name) != NULL;
+            if (!used[v] && !near[v][0])
+                closest_key(&b.kv, vs->v[v].name, near[v], sizeof near[v]);
+        }
         if (rc == RQ_OK)
             rc = vs->mode == VARIATION_OAT ? expand_oat(&x, &b)
                  : vs->mode == VARIATION_FACTORIAL ? expand_factorial(&x, &b)
@@ -526,7 +546,10 @@ int variation_expand(const struct variation_set *vs, const char *campaign, const
         base_release(&b);
     }
     for (size_t v = 0; v < vs->count && rc == RQ_OK; v++)
-        if (!used[v])
+        if (!used[v] && near[v][0])
+            rc = error_input(file, vs->v[v].line, "vary.%s: no params file of the campaign has "
+                             "this key (did you mean 'vary.%s'?)", vs->v[v].name, near[v]);
+        else if (!used[v])
             rc = error_input(file, vs->v[v].line, "vary.%s: no params file of the campaign has "
                              "this key", vs->v[v].name);
     if (x.table && fclose(x.table) != 0 && rc == RQ_OK)

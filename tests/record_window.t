@@ -80,6 +80,10 @@ printf 'file = w.dat\nunits = g\nduration_s = 12\n' >long.rec
 rq record info long.rec >/dev/null 2>e
 check "a 12 s cut of the 10 s file: record info refuses it too (exit 2)" \
     sh -c "[ $? -eq 2 ] && grep -q 'long.rec:3: error: duration_s = 12 s' e"
+printf 'file = w.dat\nunits = g\nstart_s = 7.505\nduration_s = 1\n' >between.rec
+rq record info between.rec --cut >/dev/null 2>e
+check "a cut from between two samples (7.505 s, dt 0.01 s) is bad input at start_s" \
+    sh -c "[ $? -eq 2 ] && grep -q 'between.rec:3: error: start_s = 7.505 s is not on the file.s samples' e"
 printf 'file = w.dat\nunits = g\nduration_s = 10\n' >exact.rec
 rq solve "$@" model=2d record=exact.rec pga_g=0.05 duration_s=0.5 >x.csv 2>e
 check "a cut to the file's last sample (10 s) is the whole file: the job runs" [ $? -eq 0 ]

@@ -128,15 +128,18 @@ check "... the vertical set's row names its option" grep -q ',vertical_ratio=0.5
 
 # a solver-option axis: one curve per option in the Q/P figure, named by its option
 if command -v gnuplot >/dev/null 2>&1; then
-    printf 'name = vo\nmodel = 2d\nrecords = sine:5:1\npga_g = 0.01:0.01:0.03\nsolver.vertical_ratio = 0, 0.5\n' >jobs/vo.campaign
+    printf 'name = vo\nmodel = 2d\nrecords = sine:5:1\npga_g = 0.01:0.01:0.04\nsolver.vertical_ratio = 0, 0.5\n' >jobs/vo.campaign
     rq plan jobs/vo.campaign >/dev/null 2>&1 && rq run vo -q >/dev/null 2>&1 && rq reduce vo >/dev/null 2>&1
     check "an option axis: the figure's legend has one curve per option, each named once" \
         sh -c "[ \$(grep -o 'sine:5:1 (2d default, vertical_ratio=0)' results/vo/fig_qp_vs_pga.svg | wc -l) -ge 1 ] &&
                [ \$(grep -o 'sine:5:1 (2d default, vertical_ratio=0.5)' results/vo/fig_qp_vs_pga.svg | wc -l) -ge 1 ] &&
                [ \$(grep -o 'sine:5:1[^<]*' results/vo/fig_qp_vs_pga.svg | sort -u | wc -l) -eq 2 ]"
+    check "the history figures' titles name each set's option (vertical_ratio=0, =0.5)" \
+        sh -c "grep -q '2d, vertical_ratio=0: sine:5:1' results/vo/report.html && grep -q '2d, vertical_ratio=0.5: sine:5:1' results/vo/report.html"
     check "the report links every spreadsheet written (fragility.csv, limitcurve.csv)" \
         sh -c "grep -q '<a href=\"fragility.csv\">' results/vo/report.html && grep -q '<a href=\"limitcurve.csv\">' results/vo/report.html && [ -f results/vo/limitcurve.csv ]"
 else
+    ok "# SKIP gnuplot not found"
     ok "# SKIP gnuplot not found"
     ok "# SKIP gnuplot not found"
 fi

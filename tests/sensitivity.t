@@ -130,6 +130,8 @@ bad() {
     [ $? -eq 2 ] && grep -q "jobs/b.campaign:6" b.err
 }
 check "vary.NAME of a key no params file has: exit 2, FILE:LINE" bad 'vary.no_such_key_m = 1, 2'
+check "vary.NAME misspelt: exit 2, FILE:LINE" bad 'vary.bump_stop_clearence_m = 0.02, 0.03'
+check "... naming the key meant" grep -q "did you mean 'vary.bump_stop_clearance_m'" b.err
 check "vary.NAME with one value: exit 2, FILE:LINE" bad 'vary.bump_stop_clearance_m = 0.03'
 check "a bad factor: exit 2, FILE:LINE" bad 'vary.bump_stop_clearance_m = x0, x2'
 check "vary_samples without lhs: exit 2, FILE:LINE" bad 'vary_samples = 4'
