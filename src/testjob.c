@@ -29,6 +29,7 @@
 #include <math.h>
 #include <signal.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
@@ -70,8 +71,12 @@ static long attempt_number(void)
 /* Never returns: the job "hangs" until a signal ends it. */
 static void hang(long ignore_term, long child)
 {
-    if (ignore_term)
+    if (ignore_term) {
         signal(SIGTERM, SIG_IGN);
+        /* said once it holds, so a test signals the job only after (its log has it) */
+        fputs("test_mode hang: SIGTERM ignored\n", stderr);
+        fflush(stderr);
+    }
     if (child && fork() == 0)
         for (;;)
             pause();

@@ -48,6 +48,9 @@ rq plan jobs/s2.campaign >/dev/null 2>&1
 $dfl "$RQ_BIN" run s2 -j 2 --grace 1000 >s2.out 2>s2.err &
 pid=$!
 wait_for 10 two_running s2
+# the jobs ignore SIGTERM only once they have set it: wait until both logs say so (under
+# ASan a job takes long enough to start that a SIGINT could reach it before)
+wait_for 20 sh -c "[ \$(grep -l 'SIGTERM ignored' jobs/s2/logs/*.log 2>/dev/null | wc -l) -ge 2 ]"
 kill -INT "$pid"
 wait_for 10 grep -q 'stopping: no new jobs' s2.err
 sleep 0.2
