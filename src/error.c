@@ -23,7 +23,9 @@ int error_input(const char *file, long line, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    if (line > 0)
+    if (line == RQ_LINE_COMMAND_LINE)
+        fputs("command line: error: ", stderr);
+    else if (line > 0)
         fprintf(stderr, "%s:%ld: error: ", file ? file : "(input)", line);
     else
         fprintf(stderr, "%s: error: ", file ? file : "(input)");

@@ -13,7 +13,13 @@ enum rq_status { RQ_OK = 0, RQ_ERR_RUN = -1, RQ_ERR_INPUT = -2 };
 
 /* "railquake: error: MSG"; returns RQ_ERR_RUN. */
 int error_run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-/* "FILE:LINE: error: MSG" (line <= 0: "FILE: error: MSG"); returns RQ_ERR_INPUT. */
+/* The line of a value given on the command line (a key=value word merged into a job
+ * file's keys, kvfile_set_arg): error_input names it "command line: error: MSG", not the
+ * file, whose name and line would send the reader to a line that does not hold it. */
+#define RQ_LINE_COMMAND_LINE (-1L)
+
+/* "FILE:LINE: error: MSG" (line <= 0: "FILE: error: MSG"; RQ_LINE_COMMAND_LINE: "command
+ * line: error: MSG"); returns RQ_ERR_INPUT. */
 int error_input(const char *file, long line, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 /* "railquake: warning: MSG" */

@@ -107,7 +107,7 @@ int kvfile_set_arg(struct kvfile *kv, const char *word)
     char *key = dup_range(word, (size_t)(eq - word));
     if (!key)
         return error_run("out of memory");
-    int rc = kvfile_set(kv, key, eq + 1, 0);
+    int rc = kvfile_set(kv, key, eq + 1, RQ_LINE_COMMAND_LINE);
     free(key);
     return rc;
 }

@@ -13,7 +13,8 @@
 struct kv_entry {
     char *key;
     char *value;
-    long line;      /* 1-based line in the file; 0 when set by program or argv */
+    long line;      /* 1-based line in the file; 0 when set by the program;
+                     * RQ_LINE_COMMAND_LINE (error.h) when given on the command line */
     int used;       /* set by the getters, for kvfile_check_unused() */
 };
 
@@ -33,9 +34,11 @@ struct kvfile {
 
 int kvfile_read(struct kvfile *kv, const char *path);
 int kvfile_parse(struct kvfile *kv, const char *name, const char *text, size_t len);
-/* Add or replace key (line 0 = given on the command line). */
+/* Add or replace key (line 0: set by the program). */
 int kvfile_set(struct kvfile *kv, const char *key, const char *value, long line);
-/* Parse "key=value" argv words into kv; returns RQ_ERR_INPUT on a word without '='. */
+/* Parse a "key=value" argv word into kv, its line RQ_LINE_COMMAND_LINE (so that an error
+ * about its value names the command line, not kv's file); returns RQ_ERR_INPUT on a word
+ * without '='. */
 int kvfile_set_arg(struct kvfile *kv, const char *word);
 struct kv_entry *kvfile_find(const struct kvfile *kv, const char *key);
 

@@ -214,7 +214,7 @@ int stochastic_load(struct record *r, const char *spec, const char *search_path,
         p += len + (c ? 1 : 0);
     }
     if (!is_file(path))
-        return strcmp(from_file, "command line")
+        return strcmp(from_file, "command line") && from_line != RQ_LINE_COMMAND_LINE
                    ? error_input(from_file, from_line, "stochastic:%s: site file '%s' not found; tried: %s",
                                  spec, site_name, tried)
                    : error_input(site_name, 0, "site file not found; tried: %s", tried);

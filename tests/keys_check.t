@@ -3,7 +3,8 @@
 # input error before the simulation starts (no --history file is written), a misspelt
 # solver.KEY in a campaign fails 'plan' naming the campaign's FILE:LINE instead of every
 # job at run time, and a key given twice on the command line is refused (a key word
-# may still override the job file's key).
+# may still override the job file's key, and a word the job refuses is named as the
+# command line's, not the job file's).
 . "$RQ_TOP/tests/lib.sh"
 . "$RQ_TOP/tests/spool_lib.sh"
 cd "$RQ_TOP" || exit 1
@@ -29,6 +30,19 @@ check "... also as solver.KEY and KEY" [ $? -eq 2 ]
 printf 'model = test\nrecord = sine:5:2\npga_g = 0.01\n' >"$T/x.job"
 rq solve "$T/x.job" pga_g=0.02 >"$T/o" 2>"$T/e"
 check "a word overriding the job file's key is still fine" [ $? -eq 0 ]
+# a word the job refuses is blamed on the command line, not on the job file it follows
+# (its line there, if any, is not where the value came from)
+printf 'model = 2d\nrecord = sine:5:2\npga_g = 0.05\nduration_s = 1\n' >"$T/w.job"
+for word in pga_g=7 pga_g=abc speed_kmh=-1 bogus=1 record=sine:0:2 solver.bump_stop=xx \
+            rtol=1 duration_s=0 model=4d; do
+    rq solve "$T/w.job" "$word" >"$T/o" 2>"$T/e"
+    check "solve JOB $word: exit 2 naming the command line, not the job file" \
+        sh -c "[ $? -eq 2 ] && grep -q '^command line: error: ' '$T/e' && ! grep -q 'w.job' '$T/e'"
+done
+printf 'model = 2d\nrecord = sine:5:2\npga_g = 7\n' >"$T/w7.job"
+rq solve "$T/w7.job" speed_kmh=100 >"$T/o" 2>"$T/e"
+check "... while the job file's own bad key is still named at its FILE:LINE" \
+    grep -q "w7.job:3: error: pga_g = 7 is outside" "$T/e"
 
 cd "$T" || exit 1
 mk_campaign typo "records = sine:5:2" "pga_g = 0.01, 0.02" "solver.test_mod = ok"
