@@ -1,8 +1,10 @@
 /* test_record.c — record readers against SOURCES.md, units, the sine, scaling, baseline,
- * trimming, the search path, K-NET and fixed-width layouts, write/read round trips. */
+ * trimming, the search path, K-NET and fixed-width layouts, write/read round trips, the
+ * canonical spelling of a spec. */
 #include "error.h"
 #include "job.h"
 #include "record.h"
+#include "record_spec.h"
 #include "stochastic.h"
 #include "tap.h"
 #include "textfile.h"
@@ -358,6 +360,47 @@ static void test_stochastic_basic(void)
     ok(record_load(&a, "stochastic:nowhere.site", NULL) == RQ_ERR_INPUT, "missing site file rejected");
 }
 
+/* One spelling per motion (record_spec.h), run in the project (tests/run.sh's directory):
+ * the spellings the shipped campaigns use are canonical, a malformed spec is left as
+ * written, and the canonical form of a canonical spec is itself. */
+static void test_spec(void)
+{
+    static const char *const cases[][2] = {
+        {"records/elcentro-1940-ns.rec", "records/elcentro-1940-ns.rec"},
+        {"sine:5:1", "sine:5:1"}, {"sine:5:0.354", "sine:5:0.354"}, {"sine:5:1.12", "sine:5:1.12"},
+        {"stochastic:records/medium-soil.site:1", "stochastic:records/medium-soil.site:1"},
+        {"none", "none"}, {"elcentro-1940-ns.txt", "elcentro-1940-ns.txt"},
+        {"./records//elcentro-1940-ns.rec", "records/elcentro-1940-ns.rec"},
+        {"models/../records/./elcentro-1940-ns.rec", "records/elcentro-1940-ns.rec"},
+        {"sine:10:2", "sine:10:2"}, {"sine:1e3:2.50", "sine:1000:2.5"},
+        {"sine:5:2:0.00250", "sine:5:2:0.0025"}, {"sine:5:0.1234567890123", "sine:5:0.1234567890123"},
+        {"stochastic:./records/soft-soil.site", "stochastic:records/soft-soil.site:1"},
+        {"stochastic:records/soft-soil.site:007", "stochastic:records/soft-soil.site:7"},
+        {"/nowhere//a/./b.rec", "/nowhere/a/b.rec"}, {"/nowhere/a/../b.rec", "/nowhere/a/../b.rec"},
+        {"../nowhere/./b.rec", "../nowhere/b.rec"}, {"./nowhere.dat", "./nowhere.dat"},
+        {"sine:0:2", "sine:0:2"}, {"sine:5", "sine:5"}, {"sine:5:1:0.01:2", "sine:5:1:0.01:2"},
+        {"sine:5:x", "sine:5:x"}, {"stochastic:records/soft-soil.site:-1", "stochastic:records/soft-soil.site:-1"},
+        {"stochastic:", "stochastic:"},
+    };
+    char cwd[4096], abs[8192];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char *c = NULL, *again = NULL;
+        int rc = record_spec_canonical(cases[i][0], &c);
+        ok(rc == RQ_OK && !strcmp(c, cases[i][1]), "'%s' -> '%s' (got '%s')", cases[i][0], cases[i][1],
+           c ? c : "");
+        ok(rc == RQ_OK && record_spec_canonical(c, &again) == RQ_OK && !strcmp(again, c),
+           "... which is its own canonical form");
+        free(c);
+        free(again);
+    }
+    char *c = NULL;
+    ok(getcwd(cwd, sizeof cwd) != NULL, "the current directory");
+    snprintf(abs, sizeof abs, "%s//records/elcentro-1940-ns.rec", cwd);
+    ok(record_spec_canonical(abs, &c) == RQ_OK && !strcmp(c, "records/elcentro-1940-ns.rec"),
+       "an absolute path inside the current directory is made relative to it (got '%s')", c ? c : "");
+    free(c);
+}
+
 int main(void)
 {
     const char *base = getenv("RQ_TMP") ? getenv("RQ_TMP") : "/tmp";
@@ -371,6 +414,7 @@ int main(void)
     test_round_trip();
     test_scaling();
     test_stochastic_basic();
+    test_spec();
     test_shared();
     return tap_done();
 }
