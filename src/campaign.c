@@ -2,6 +2,7 @@
 #include "campaign.h"
 #include "error.h"
 #include "job.h"
+#include "record_spec.h"
 #include "strlist.h"
 #include "suggest.h"
 
@@ -51,9 +52,12 @@ static int cmp_str(const void *a, const void *b)
     return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* A value given twice would make the same job twice: refuse it. */
-static int check_duplicates(const struct campaign_axis *a, const char *file, long line)
+/* A value given twice would make the same job twice: refuse it. A motion is compared in
+ * its canonical spelling (record_spec.h), so two spellings of one record are refused. */
+static int check_duplicates(const struct campaign_axis *a, const char *what, const char *file,
+                            long line)
 {
+    int motion = !strcmp(a->key, "record") || !strcmp(a->key, "vertical");
     if (a->count < 2)
         return RQ_OK;
     char **sorted = malloc(a->count * sizeof *sorted);
@@ -64,7 +68,8 @@ static int check_duplicates(const struct campaign_axis *a, const char *file, lon
     int rc = RQ_OK;
     for (size_t i = 1; i < a->count && rc == RQ_OK; i++)
         if (!strcmp(sorted[i], sorted[i - 1]))
-            rc = error_input(file, line, "%s: value '%s' is listed twice", a->key, sorted[i]);
+            rc = error_input(file, line, "%s: value '%s' is listed twice%s", what, sorted[i],
+                             motion ? " (one record, however its path or numbers are written)" : "");
     free(sorted);
     return rc;
 }
@@ -151,16 +156,30 @@ static int check_motion_file(const char *what, const char *item, const char *fil
     return RQ_OK;
 }
 
+/* A motion (a record, the vertical component) checked as written, then listed in its
+ * canonical spelling: the one that enters the job's ID and job file. */
+static int push_motion(struct campaign_axis *a, const char *what, const char *item,
+                       const char *file, long line)
+{
+    char *canonical = NULL;
+    int rc = check_motion_file(what, item, file, line);
+    if (rc == RQ_OK)
+        rc = record_spec_canonical(item, &canonical);
+    if (rc == RQ_OK)
+        rc = push_value(a, canonical, file, line);
+    free(canonical);
+    return rc;
+}
+
 static int text_item(struct campaign_axis *a, const struct axis_spec *sp, const char *item,
                      const char *file, long line)
 {
-    int rc;
     if (!strcmp(sp->job_key, "state") && strcmp(item, "A") && strcmp(item, "B") && strcmp(item, "C"))
         return error_input(file, line, "states: '%s' is not A, B or C", item);
     if (!strcmp(sp->job_key, "params") && access(item, R_OK) != 0)
         return error_input(file, line, "params: cannot read '%s': %s", item, strerror(errno));
-    if (!strcmp(sp->job_key, "record") && (rc = check_motion_file("records", item, file, line)) < 0)
-        return rc;
+    if (!strcmp(sp->job_key, "record"))
+        return push_motion(a, "records", item, file, line);
     return push_value(a, item, file, line);
 }
 
@@ -195,11 +214,10 @@ static int parse_axis(struct campaign *c, const char *key, const struct axis_spe
         char *t = trim(item);
         if (!*t)
             rc = error_input(c->path, e->line, "%s: empty value in the list", e->key);
-        else if (!sp) {         /* a solver option; solver.vertical names a motion */
-            rc = strcmp(key, "vertical") ? RQ_OK : check_motion_file(e->key, t, c->path, e->line);
-            if (rc == RQ_OK)
-                rc = push_value(a, t, c->path, e->line);
-        } else if (sp->kind == AXIS_TEXT)
+        else if (!sp)           /* a solver option; solver.vertical names a motion */
+            rc = strcmp(key, "vertical") ? push_value(a, t, c->path, e->line)
+                                         : push_motion(a, e->key, t, c->path, e->line);
+        else if (sp->kind == AXIS_TEXT)
             rc = text_item(a, sp, t, c->path, e->line);
         else
             rc = numeric_item(a, sp, t, c->path, e->line);
@@ -210,7 +228,7 @@ static int parse_axis(struct campaign *c, const char *key, const struct axis_spe
                              CAMPAIGN_MAX_JOBS);
     }
     free(list);
-    return rc == RQ_OK ? check_duplicates(a, c->path, e->line) : rc;
+    return rc == RQ_OK ? check_duplicates(a, e->key, c->path, e->line) : rc;
 }
 
 static int set_scalar(struct campaign *c, char **dst, const struct kv_entry *e)

@@ -27,7 +27,8 @@
  * smooth track) no seed unless the campaign sets solver.irregularity: the same run is
  * not planned once per motion or per seed, and a state-scoped axis of such a key is an
  * input error. Values are normalised (numbers with
- * "%.10g"), so "0.050" and "0.05" are the same job. Any other key, a bad number or
+ * "%.10g", records and solver.vertical as record_spec.h writes them), so "0.050" and
+ * "0.05", "./records/x.rec" and "records/x.rec" are the same job. Any other key, a bad number or
  * range, an empty list or a grid of more than CAMPAIGN_MAX_JOBS is an input error
  * naming FILE:LINE. Paths are relative to the campaign's project directory (project.h). */
 #ifndef RQ_CAMPAIGN_H

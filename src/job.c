@@ -2,6 +2,7 @@
 #include "job.h"
 #include "error.h"
 #include "record.h"
+#include "record_spec.h"
 #include "textfile.h"
 #include "version.h"
 
@@ -245,10 +246,28 @@ static const char *word_key(const char *w, size_t *n)
     return k;
 }
 
+/* The motion of key (record, vertical) in its canonical spelling (record_spec.h), at the
+ * line it was given on: however it is written, one motion is one job ID. */
+static int canonical_motion(struct kvfile *kv, const char *key)
+{
+    struct kv_entry *e = kvfile_find(kv, key);
+    char *canonical = NULL;
+    if (!e)
+        return RQ_OK;
+    int rc = record_spec_canonical(e->value, &canonical);
+    if (rc == RQ_OK && strcmp(canonical, e->value))
+        rc = kvfile_set(kv, key, canonical, e->line);
+    free(canonical);
+    return rc;
+}
+
 /* The common keys of job->keys, typed and checked, then the ID. */
 static int job_common(struct job *job)
 {
     int rc;
+    if ((rc = canonical_motion(&job->keys, "record")) < 0 ||
+        (rc = canonical_motion(&job->keys, "vertical")) < 0)
+        return rc;
     job->pga_g = NAN;
     job->duration_s = NAN;
     job->speed_kmh = 0.0;
