@@ -15,7 +15,7 @@
  * Both call 'sample' at t0 and at every multiple of the sample interval up to t_end
  * with the state at that time (CVODE: its dense output; Zhai: the step itself, the
  * interval rounded to a whole number of steps). A sample callback returning non-zero
- * stops the run with that status. The system's callbacks do no I/O. */
+ * stops the run with that status. CVODE may also call 'knot' at a step's end (below). The system's callbacks do no I/O. */
 #ifndef RQ_INTEGRATOR_H
 #define RQ_INTEGRATOR_H
 
@@ -87,6 +87,11 @@ struct integrator_options {
      * load's coupling to a mesh; 0: CVODE's step-count heuristics alone */
     double jac_max_age_s;
     int (*sample)(double t, const double *y, void *user);
+    /* CVODE, optional: called with a step's own solution at its end t, before the step's
+     * samples, when the step holds two samples or more: an exact observation there lets
+     * the samples between such knots be interpolated (sample_knots.h) rather than each
+     * observed. Non-zero stops the run with that status, as a sample's. NULL: none */
+    int (*knot)(double t, const double *y, void *user);
     void *sample_user;
 };
 

@@ -241,10 +241,17 @@ done:
     return rc;
 }
 
-/* Samples due in (last, t]: from the dense output. */
-static int emit_samples(void *mem, const struct integrator_options *opt, double t, long *k,
-                        N_Vector ys, int n_total)
+/* Samples due in (last, t]: from the dense output; first the knot at t, y (the step's
+ * solution) when two samples or more are due and the system observes knots. */
+static int emit_samples(void *mem, const struct integrator_options *opt, double t, N_Vector y,
+                        long *k, N_Vector ys, long n_total)
 {
+    if (opt->knot && *k + 1 < n_total &&
+        opt->t0 + (double)(*k + 1) * opt->sample_dt_s <= t * (1 + 1e-14) + 1e-14) {
+        int rc = opt->knot(t, N_VGetArrayPointer(y), opt->sample_user);
+        if (rc != 0)
+            return rc;
+    }
     for (;;) {
         double ts = opt->t0 + (double)*k * opt->sample_dt_s;
         if (*k >= n_total || ts > t * (1 + 1e-14) + 1e-14)
@@ -492,7 +499,7 @@ int integrator_cvode_run(const struct integrator_system *sys, const struct integ
             st->root_events++;
         if (limit_jac_age(mem, opt, &jac_every) < 0)
             goto fail;
-        if ((rc = emit_samples(mem, opt, t, &k, ys, n_samples)) != 0)
+        if ((rc = emit_samples(mem, opt, t, y, &k, ys, n_samples)) != 0)
             goto fail;
         rc = RQ_ERR_RUN;
         if (flag == CV_ROOT_RETURN && opt->reinit_at_roots && t < opt->t_end && !root_chatter(root_t, st, t) &&

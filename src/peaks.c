@@ -28,7 +28,7 @@ const struct peaks_column peaks_columns[] = {
     NUM(motion_s), TEXT(window),
     NUM(max_hp), NUM(t_max_hp_s),
     TIMING(klu_fill_amd), TIMING(klu_fill_colamd),
-    NUM(states), NUM(jac_nnz), TIMING(klu_cpu_s),
+    NUM(states), NUM(jac_nnz), TIMING(klu_cpu_s), TIMING(observations),
 };
 const int peaks_column_count = (int)(sizeof peaks_columns / sizeof peaks_columns[0]);
 

@@ -61,6 +61,11 @@ struct peaks {
     /* CVODE: CPU time in KLU's factorisations and solves (s); timing, omitted from queue
      * results like cpu_s */
     double klu_cpu_s;
+    /* the model's exact observations (a contact evaluation each) for the index samples:
+     * the samples observed and the knots between which the others were interpolated
+     * (sample_knots.h); NaN where the model observes every sample. Solver effort,
+     * omitted from queue results like the timing */
+    double observations;
 };
 
 /* All numbers NaN, strings empty, status "ok". */

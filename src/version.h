@@ -28,6 +28,9 @@
  * (14: the width's fade in the force, 15: without it); 16: the shares alone (the mixing
  * withdrawn: 14 blew up a rig-2d run at the flange, 15 pumped energy into others): runs
  * whose contacts stay away from that angle, and the 3D model at speed (creep), give
- * solver-13's numbers bit for bit */
-#define RQ_SOLVER_VERSION "solver-16"
+ * solver-13's numbers bit for bit; 17: the 2D model's index samples within a step
+ * interpolated between exact observations at the steps' ends (sample_knots.h): its
+ * indices within 2.2e-6 of solver-16's over eleven jobs, the same steps; the 3D model
+ * gives solver-16's numbers bit for bit */
+#define RQ_SOLVER_VERSION "solver-17"
 #endif

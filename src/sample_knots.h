@@ -1,0 +1,45 @@
+/* sample_knots.h — the index samples between exact observations, by interpolation in time.
+ *
+ * Why: a 2D job's samples (every 0.5 ms) cost more than its integration: each is a full
+ * contact evaluation at a state no right-hand side saw (60 % of the instructions of a
+ * 30 s run), while CVODE's steps are 1.5-3 ms long, so that three to six samples fall
+ * in a step. Observed exactly at the step's end instead (a knot), the samples within
+ * the step are read from the cubic through the last four knots (Lagrange, over their
+ * own times): an error of order h^4 in the observation's fourth time derivative, below
+ * BDF2's own h^3 in the state it comes from, where the observation is smooth.
+ *
+ * Where it is not — a contact opening or closing, a zone's point appearing, a bristle
+ * starting to slide, a wheel leaving the table — the observation has a kink or a jump,
+ * and a cubic across it would ring. The caller gives each knot a regime (its flags as one
+ * word): a sample is interpolated only when the four knots around it share one regime,
+ * otherwise the caller observes it exactly (sample_knots_interpolate returns 0).
+ * What is measured of the difference to exact samples is in solver_2d.c. */
+#ifndef RQ_SAMPLE_KNOTS_H
+#define RQ_SAMPLE_KNOTS_H
+
+#include <stdint.h>
+
+#define SAMPLE_KNOTS 4                  /* a cubic */
+#define SAMPLE_KNOTS_MAX_VALUES 64
+
+struct sample_knots {
+    int n_values;                       /* doubles per knot */
+    int count;                          /* knots held, up to SAMPLE_KNOTS, oldest first */
+    double t[SAMPLE_KNOTS];
+    uint64_t regime[SAMPLE_KNOTS];
+    double v[SAMPLE_KNOTS][SAMPLE_KNOTS_MAX_VALUES];
+};
+
+/* Empty, for n_values (1 ... SAMPLE_KNOTS_MAX_VALUES) doubles a knot. Returns RQ_OK or
+ * RQ_ERR_RUN (too many values). */
+int sample_knots_init(struct sample_knots *k, int n_values);
+/* The time of the last knot; -INFINITY when there is none. */
+double sample_knots_last_t(const struct sample_knots *k);
+/* Appends a knot at t (after the last one; an earlier or equal t is ignored: knots stay
+ * in strictly increasing time), dropping the oldest of a full set. */
+void sample_knots_push(struct sample_knots *k, double t, const double *v, uint64_t regime);
+/* 1 and out[n_values] the cubic's values at t, *regime the knots' one, when t lies in
+ * (t[2], t[3]] of four knots of one regime; 0 otherwise (out untouched). */
+int sample_knots_interpolate(const struct sample_knots *k, double t, double *out, uint64_t *regime);
+
+#endif
