@@ -23,6 +23,9 @@ int solver_keys_positive(struct kvfile *kv, const char *key, double *out);
  * *out left as it is when the key is absent, else one of names, else an input error at
  * the key's line (the job file's, the campaign's at plan, or the command line). */
 int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *names, int n, const char **out);
+/* The 'sampling' key's choices: knots (the default: the samples within a CVODE step
+ * interpolated between exact observations, sample_knots.h) | exact (every sample observed) */
+extern const char *const solver_sampling_names[2];
 /* The job's choices of the wheel-rail pair (contact.h's contact_pair_choice): the
  * profiles' files (cone, or a file found as the model of params file params_path will
  * look for it: profile.h's profile_path), and tread, relative_roll and valley_law

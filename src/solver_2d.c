@@ -360,9 +360,6 @@ static int sample2d(double t, const double *y, void *user)
 #define EXACT_ROLL_RTOL 1e-7
 #define EXACT_ROLL_ATOL_M 5e-9
 
-/* sampling: knots (the default: between a step's ends, sample_knots.h) | exact */
-static const char *const sampling_names[] = {"knots", "exact"};
-
 struct keys2d {
     const char *integrator;
     double rtol, atol, dt_s, sample_dt_s, history_dt_s, tail_s;
@@ -407,7 +404,7 @@ static int read_keys(struct job *job, struct keys2d *k)
         (rc = solver_keys_choice(kv, "bump_stop", model2d_stop_names, 3, &k->opt.bump_stop)) < 0 ||
         (rc = solver_keys_switch(kv, "friction", &k->opt.friction)) < 0 ||
         (rc = solver_keys_switch(kv, "dampers", &k->opt.dampers)) < 0 ||
-        (rc = solver_keys_choice(kv, "sampling", sampling_names, 2, &k->sampling)) < 0)
+        (rc = solver_keys_choice(kv, "sampling", solver_sampling_names, 2, &k->sampling)) < 0)
         return rc;
     if (!job->record)
         return error_input(kv->path, 0, "model 2d needs a record (a manifest or sine:CYCLES:FREQ_HZ)");

@@ -22,6 +22,7 @@
  *                        default 1e-8 m on the vehicle, RAIL_ATOL_FACTOR times it on the rails)
  *   sample_dt_s          interval of the index samples (default 5e-4 s)
  *   history_dt_s         interval of the --history rows (default 5e-3 s)
+ *   sampling             knots (default) | exact, as solver_2d.c
  *   creep, dampers       on | off
  *   bump_stop            rubber | steel | none (default: the params file)
  *   wheel_profile, rail_profile, tread, relative_roll, valley_law  as solver_2d.c, but
@@ -51,7 +52,9 @@
 #include "model3d_fe_jac.h"
 #include "model3d_static.h"
 #include "record.h"
+#include "sample_knots.h"
 #include "solver.h"
+#include "solver_3d_observe.h"
 #include "textfile.h"
 
 #include <math.h>
@@ -81,6 +84,8 @@ struct run3d {
     int stop_closed[2];         /* each bump stop closed at the last sample */
     long stop_impacts;
     double max_stop_force_n;
+    struct sample_knots knots;      /* the last exact observations (sample_knots.h) */
+    long observations;              /* exact observations: samples and knots */
 };
 
 struct keys3d {
@@ -89,39 +94,24 @@ struct keys3d {
     double initial_lateral_m, irr_peak_mm;   /* NAN with irr_peak_given: none */
     int irr_peak_given;
     int irregularity, earthquake, events;
+    const char *sampling;       /* knots | exact (solver.h) */
     long max_order;     /* 0: MAX_ORDER_DEFAULT */
     struct model3d_options opt;
 };
 
 /* ---- callbacks ------------------------------------------------------------------------ */
 
-/* the vehicle alone (rigid, lumped track) or on the FE track (model3d_fe.h) */
-static int eval3d(const struct model3d *m, double t, const double *y, double *ydot,
-                  struct model3d_wheel *wh)
-{
-    return m->track == MODEL3D_TRACK_FE ? model3d_fe_eval(m, t, y, ydot, wh)
-                                        : model3d_eval(m, t, y, ydot, wh);
-}
-
-static void events3d(const struct model3d *m, double t, const double *y, double *g)
-{
-    if (m->track == MODEL3D_TRACK_FE)
-        model3d_fe_events(m, t, y, g);
-    else
-        model3d_events(m, t, y, g);
-}
-
 static int rhs3d(double t, const double *y, double *ydot, void *user)
 {
     struct run3d *r = user;
-    eval3d(&r->model, t, y, ydot, NULL);
+    solver3d_eval(&r->model, t, y, ydot, NULL);
     return 0;
 }
 
 static int roots3d(double t, const double *y, double *g, void *user)
 {
     struct run3d *r = user;
-    events3d(&r->model, t, y, g);
+    solver3d_events(&r->model, t, y, g);
     return 0;
 }
 
@@ -231,11 +221,35 @@ static int wheel_state(const struct model3d *m, const double *y, const struct mo
     return 0;
 }
 
+/* The exact observation at t, y, kept as a knot when it is the latest (sample_knots.h). */
+static void observe_knot(struct run3d *r, double t, const double *y, struct observation3d *ob)
+{
+    double v[OBSERVATION3D_VALUES];
+    observation3d_at(&r->model, t, y, ob);
+    r->observations++;
+    observation3d_pack(ob, v);
+    sample_knots_push(&r->knots, t, v, observation3d_regime(ob));
+}
+
+static int knot3d(double t, const double *y, void *user)
+{
+    struct observation3d ob;
+    observe_knot(user, t, y, &ob);
+    return 0;
+}
+
 static int sample3d(double t, const double *y, void *user)
 {
     struct run3d *r = user;
-    struct model3d_wheel wh[MODEL3D_WHEELS];
-    eval3d(&r->model, t, y, NULL, wh);
+    struct observation3d ob;
+    const struct model3d_wheel *wh = ob.wheels;
+    double v[OBSERVATION3D_VALUES];
+    uint64_t word;
+    /* interpolated between knots of one regime, else observed (bit 0: the run stops) */
+    if (sample_knots_interpolate(&r->knots, t, v, &word) && !(word & 1))
+        observation3d_unpack(v, word, &ob);
+    else
+        observe_knot(r, t, y, &ob);
     int wheel = -1, status = wheel_state(&r->model, y, wh, &wheel);
     if (status == SOLVE3D_DIVERGED) {
         r->t_stop = t;
@@ -256,13 +270,11 @@ static int sample3d(double t, const double *y, void *user)
     }
     /* bump-stop impacts: the clearance closes between two samples (an impact of the
      * car body lasts ~0.1-0.4 s, hundreds of samples) */
-    double g[MODEL3D_EVENTS];
-    events3d(&r->model, t, y, g);
     for (int i = 0; i < 2; i++) {
-        int closed = g[MODEL3D_WHEELS * MODEL3D_ZONES + i] > 0;
+        int closed = ob.stop_travel_m[i] > 0;
         r->stop_impacts += closed && !r->stop_closed[i];
         r->stop_closed[i] = closed;
-        r->max_stop_force_n = fmax(r->max_stop_force_n, model3d_stop_force(&r->model, i, y));
+        r->max_stop_force_n = fmax(r->max_stop_force_n, ob.stop_force_n[i]);
     }
     if (r->hist_open && r->n_samples % r->hist_every == 0)
         history_row(r, t, y, wh);
@@ -346,7 +358,7 @@ static int read_keys(struct job *job, struct keys3d *k)
                          .irr_params = "models/irregularity-class6.params",
                          .rtol = 1e-6, .atol = ATOL_DEFAULT_M, .dt_s = 1e-5, .sample_dt_s = 5e-4,
                          .history_dt_s = 5e-3, .irr_scale = 1.0, .irr_ramp_m = 20.0,
-                         .track_length_m = NAN, .irr_peak_mm = NAN, .events = 1, .opt = {.dampers = 1, .creep = 1}};
+                         .track_length_m = NAN, .irr_peak_mm = NAN, .events = 1, .sampling = "knots", .opt = {.dampers = 1, .creep = 1}};
     const char *state = job->state ? job->state : "";
     if (strcmp(state, "A") && strcmp(state, "B") && strcmp(state, "C"))
         return error_input(kv->path, 0, "model 3d needs state A, B or C");
@@ -358,7 +370,8 @@ static int read_keys(struct job *job, struct keys3d *k)
         (rc = kvfile_get_string(kv, "irregularity_params", &k->irr_params, 0)) < 0 ||
         (rc = solver_keys_choice(kv, "track", model3d_track_names, 3, &k->opt.track)) < 0 ||
         (rc = solver_keys_pair(kv, k->params, &k->opt.pair)) < 0 ||
-        (rc = solver_keys_choice(kv, "bump_stop", model3d_stop_names, 3, &k->opt.bump_stop)) < 0)
+        (rc = solver_keys_choice(kv, "bump_stop", model3d_stop_names, 3, &k->opt.bump_stop)) < 0 ||
+        (rc = solver_keys_choice(kv, "sampling", solver_sampling_names, 2, &k->sampling)) < 0)
         return rc;
     if (k->opt.pair.wheel && !strcmp(k->opt.pair.wheel, "cone"))
         return error_input(kv->path, kvfile_find(kv, "wheel_profile")->line,
@@ -535,7 +548,7 @@ static int integrate(struct run3d *r, const struct keys3d *k, double t_end, doub
         .max_step_s = solver_keys_max_step(m->ground),
         .max_order = k->max_order ? (int)k->max_order : MAX_ORDER_DEFAULT,
         .max_nonlin_iters = fe ? FE_NEWTON_ITERS : 0,
-        .sample = sample3d, .sample_user = r,
+        .sample = sample3d, .knot = strcmp(k->sampling, "exact") ? knot3d : NULL, .sample_user = r,
         .reinit_at_roots = k->events, .remap = fe && m->speed_m_s > 0 ? remap3d : NULL,
         .remap_dt_s = fe && m->speed_m_s > 0 ? m->fe.slab_length_m / m->speed_m_s : 0,
         .jac_max_age_s = fe && m->speed_m_s > 0 ? JAC_AGE_ELEMENTS * m->fe.le_m / m->speed_m_s : 0,
@@ -728,7 +741,10 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     /* the leading wheelset starts at x = 0, where the fade-in begins */
     r->model.x0_m = -r->model.x_body_m[MODEL3D_WHEELSET_0];
     r->model.ground = k.earthquake ? &rec : NULL;
+    if ((rc = sample_knots_init(&r->knots, OBSERVATION3D_VALUES)) < 0)
+        goto done;
     rc = integrate(r, &k, t_end, y, &st);
+    out->observations = (double)r->observations;
     out->steps = (double)st.steps;
     out->rhs_evals = (double)st.rhs_evals;
     out->jac_evals = (double)st.jac_evals;

@@ -48,6 +48,8 @@ int solver_keys_positive(struct kvfile *kv, const char *key, double *out)
     return RQ_OK;
 }
 
+const char *const solver_sampling_names[2] = {"knots", "exact"};
+
 int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *names, int n, const char **out)
 {
     int index;

@@ -2,8 +2,9 @@
  * from four knots at uneven times (to rounding), gives the last knot's values exactly at
  * its time, refuses a time outside the last interval, fewer than four knots and knots of
  * two regimes, keeps knots in increasing time and drops the oldest of a full set; and
- * the 2D run sampled so gives the exact samples' indices within the documented 1e-5
- * (solver_2d.c) with the same steps, from fewer observations. */
+ * 2D and 3D runs sampled so give the exact samples' indices within 1e-5 and 1e-4 (the
+ * measurements of solver_2d.c and solver_3d.c are within 2.2e-6 and 4.8e-4) with the same
+ * steps, from fewer observations. */
 #include "error.h"
 #include "job.h"
 #include "peaks.h"
@@ -57,33 +58,45 @@ static void knots_alone(void)
     ok(!sample_knots_interpolate(&k, 0.31, out, &word), "a knot of another regime: not interpolated");
 }
 
-static int solve(const char *sampling, struct peaks *p)
+static int solve(int model3d, const char *sampling, struct peaks *p)
 {
-    char *words[] = {"model=2d", "state=C", "record=records/elcentro-1940-ns.rec", "pga_g=0.05",
-                     "duration_s=6", (char *)sampling};
+    char *words2d[] = {"model=2d", "state=C", "record=records/elcentro-1940-ns.rec", "pga_g=0.05",
+                       "duration_s=6", (char *)sampling};
+    char *words3d[] = {"model=3d", "state=C", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
+                       "duration_s=4", "track=lumped", (char *)sampling};
     struct job job;
-    if (job_load(&job, NULL, 6, words) != 0)
+    if (model3d ? job_load(&job, NULL, 7, words3d) != 0 : job_load(&job, NULL, 6, words2d) != 0)
         return -1;
     peaks_init(p);
-    int rc = solver_run_2d(&job, NULL, p);
+    int rc = model3d ? solver_run_3d(&job, NULL, p) : solver_run_2d(&job, NULL, p);
     job_release(&job);
     return rc;
+}
+
+/* knots against every sample observed, indices within rel of their values */
+static void against_exact(int model3d, double rel)
+{
+    struct peaks ex, kn;
+    const char *m = model3d ? "3D" : "2D";
+    if (!ok(solve(model3d, "sampling=exact", &ex) == RQ_OK && solve(model3d, "sampling=knots", &kn) == RQ_OK,
+            "%s runs", m))
+        return;
+    ok(ex.steps == kn.steps && ex.rhs_evals == kn.rhs_evals, "%s: the same steps and right-hand sides", m);
+    ok(kn.observations < 0.5 * ex.observations, "%s: fewer than half the observations (%.0f of %.0f)", m,
+       kn.observations, ex.observations);
+    ok(kn.max_qp != ex.max_qp || kn.max_unloading != ex.max_unloading || kn.max_qp_005 != ex.max_qp_005,
+       "%s: interpolated samples in use", m);
+    is_close(kn.max_qp, ex.max_qp, rel * ex.max_qp, "max Q/P within the tolerance");
+    is_close(kn.max_qp_005, ex.max_qp_005, rel * ex.max_qp_005, "its 0.05 s value");
+    is_close(kn.max_unloading, ex.max_unloading, rel * ex.max_unloading, "Delta P / Pbar");
+    is_close(kn.max_hp, ex.max_hp, rel * ex.max_hp, "H/P");
+    ok(kn.t_max_qp_s == ex.t_max_qp_s, "%s: max Q/P at the same sample", m);
 }
 
 int main(void)
 {
     knots_alone();
-    struct peaks ex, kn;
-    ok(solve("sampling=exact", &ex) == RQ_OK && solve("sampling=knots", &kn) == RQ_OK, "2D runs");
-    ok(ex.steps == kn.steps && ex.rhs_evals == kn.rhs_evals, "the same steps and right-hand sides");
-    ok(kn.observations < 0.5 * ex.observations, "fewer than half the observations (%.0f of %.0f)",
-       kn.observations, ex.observations);
-    ok(kn.max_qp != ex.max_qp || kn.max_unloading != ex.max_unloading, "interpolated samples in use");
-    double rel = 1e-5;
-    is_close(kn.max_qp, ex.max_qp, rel * ex.max_qp, "max Q/P within 1e-5");
-    is_close(kn.max_qp_005, ex.max_qp_005, rel * ex.max_qp_005, "its 0.05 s value within 1e-5");
-    is_close(kn.max_unloading, ex.max_unloading, rel * ex.max_unloading, "Delta P / Pbar within 1e-5");
-    is_close(kn.max_hp, ex.max_hp, rel * ex.max_hp, "H/P within 1e-5");
-    ok(kn.t_max_qp_s == ex.t_max_qp_s, "max Q/P at the same sample");
+    against_exact(0, 1e-5);
+    against_exact(1, 1e-4);
     return tap_done();
 }

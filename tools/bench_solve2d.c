@@ -4,7 +4,8 @@
  * ladder 400, 300, 200, 150, 100, 75, 50 ... us) whose max Q/P is within 1 % of a
  * tight CVODE solution (rtol 1e-9), measured side by side in this run. Prints CVODE's
  * steps, right-hand-side and Jacobian evaluations, KLU's fill with both orderings, and
- * the same run at BDF order 5 (the wheelset's ringing, solver_2d.c) beside it.
+ * the same run at BDF order 5 (the wheelset's ringing, solver_2d.c) and with every index
+ * sample observed (sampling=exact: sample_knots.h) beside it.
  * Each CPU figure is the best of 3 runs (CPU time varies with the machine's load). */
 #include "error.h"
 #include "job.h"
@@ -75,6 +76,12 @@ int main(void)
     printf("  steps %.0f, right-hand sides %.0f (incl. finite-difference columns), Jacobians %.0f, "
            "max Q/P %.5f; KLU fill AMD %.0f, COLAMD %.0f\n", p.steps, p.rhs_evals, p.jac_evals,
            p.max_qp, p.klu_fill_amd, p.klu_fill_colamd);
+    struct peaks pe;
+    base[4] = "sampling=exact";
+    double t_ex = solve(5, base, 3, &pe);
+    printf("  every sample observed (sampling=exact): %.3f s CPU, %.0f observations against the knots' %.0f "
+           "(%.0f %% less CPU), max Q/P %.3g apart\n", t_ex, pe.observations, p.observations,
+           100 * (1 - t_cv / t_ex), fabs(p.max_qp - pe.max_qp) / pe.max_qp);
     struct peaks p5;
     base[4] = "max_order=5";
     base[5] = "atol=1e-8";
