@@ -19,6 +19,10 @@ void contact_roll_release(struct contact_roll *r)
     free(r->node);
     free(r->block);
     free(r->sec_block);
+    free(r->node_ready);
+    free(r->cell_ready);
+    profile_walk_release(&r->walk);
+    profile_release(&r->wheel);
     memset(r, 0, sizeof *r);
 }
 
@@ -90,31 +94,53 @@ static int roll_build(struct contact_roll *r, const struct profile *wheel,
         r->z_rail[j] = profile_height(rail_canted, r->x[j], &r->slope_rail[j]);
         r->sec_rail[j] = sqrt(1 + r->slope_rail[j] * r->slope_rail[j]);
     }
-    double u_lo = wheel->s_m[0], u_hi = wheel->s_m[wheel->n - 1];
-    struct profile_walk walk;
-    int rc = profile_walk_start(&walk, wheel);
-    if (rc != RQ_OK) {
-        contact_roll_release(r);
-        return rc;
-    }
-    for (size_t i = 0; i < t->n_ds; i++) {
-        double shift = contact_roll_shift(r, i);
-        for (size_t j = 0; j < nx; j++) {
-            double u = r->x[j] - shift, w[4];
-            struct contact_roll_sample *n = &r->node[i * nx + j];
-            if (u < u_lo || u > u_hi) {
-                *n = (struct contact_roll_sample){.w = NAN};
-                continue;
-            }
-            wheel_at(&walk, u, w);
-            *n = (struct contact_roll_sample){w[0], w[1], w[2], w[3]};
-        }
-    }
-    profile_walk_release(&walk);
-    rc = contact_roll_scan_build(r);
+    int rc = profile_copy(&r->wheel, wheel);
+    if (rc == RQ_OK)
+        rc = profile_walk_start(&r->walk, &r->wheel);
+    r->node_ready = calloc(t->n_ds, 1);
+    r->cell_ready = calloc(t->n_ds, 1);
+    if (rc == RQ_OK && (!r->node_ready || !r->cell_ready))
+        rc = error_run("out of memory for the contact gap profiles");
+    if (rc == RQ_OK)
+        rc = contact_roll_scan_build(r);
     if (rc != RQ_OK)
         contact_roll_release(r);
     return rc;
+}
+
+/* Node i's samples: the wheel over each rail abscissa (NAN where it is not). */
+static void fill_node(struct contact_roll *r, size_t i)
+{
+    double u_lo = r->wheel.s_m[0], u_hi = r->wheel.s_m[r->wheel.n - 1], shift = contact_roll_shift(r, i);
+    for (size_t j = 0; j < r->nx; j++) {
+        double u = r->x[j] - shift, w[4];
+        struct contact_roll_sample *n = &r->node[i * r->nx + j];
+        if (u < u_lo || u > u_hi) {
+            *n = (struct contact_roll_sample){.w = NAN};
+            continue;
+        }
+        wheel_at(&r->walk, u, w);
+        *n = (struct contact_roll_sample){w[0], w[1], w[2], w[3]};
+    }
+    r->node_ready[i] = 1;
+}
+
+void contact_roll_cell(const struct contact_roll *table, size_t i)
+{
+    if (table->cell_ready[i])
+        return;
+    struct contact_roll *r = (struct contact_roll *)table;   /* the cache (contact_roll.h) */
+    for (size_t k = i; k <= i + 1; k++)
+        if (!r->node_ready[k])
+            fill_node(r, k);
+    contact_roll_scan_build_cell(r, i);
+    r->cell_ready[i] = 1;
+}
+
+void contact_roll_fill_all(const struct contact_roll *r)
+{
+    for (size_t i = 0; i + 1 < r->n_ds; i++)
+        contact_roll_cell(r, i);
 }
 
 int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
@@ -679,6 +705,7 @@ static void roll_at_start(struct roll_at *a, const struct contact_roll *r, doubl
     a->sin_dphi = sin(a->dphi);
     a->i = contact_cell_of(ds_m, r->ds_min_m, r->ds_step_m, r->n_ds, &fu, cds);
     a->ds = r->ds_min_m + ((double)a->i + fu) * r->ds_step_m;
+    contact_roll_cell(r, a->i);
     a->n0 = &r->node[a->i * r->nx];
     a->n1 = a->n0 + r->nx;
     a->shift0 = contact_roll_shift(r, a->i);

@@ -26,6 +26,7 @@
 #define RQ_CONTACT_ROLL_H
 
 #include "contact.h"
+#include "profile.h"
 
 /* Lateral sample steps of the gap profiles (m): the cubic Hermite with exact slopes
  * errs by step^4 |G''''| / 384, and over x a profile's curvature grows by (1 + z'^2)^(3/2)
@@ -85,6 +86,14 @@ struct contact_roll {
     double offset_m, cant_rad, radius_m, ds_min_m, ds_step_m;
     double cos_cant, sin_cant;           /* of cant_rad, once (every point turns by it) */
     int full_scan;             /* tests only: 1 evaluates every sample (no block skipped) */
+    /* The nodes' samples and the cells' blocks are filled on a lookup's first use of a
+     * cell (contact_roll_cell): a run meets a few of the 600 ds cells, and filling all
+     * of them was 7-11 % of a 2D job. The wheel's copy and its walk for that; per node
+     * and per cell, 1 once filled. The same bits as filling all at the build: a node's
+     * samples and a cell's blocks are functions of their index alone. */
+    struct profile wheel;
+    struct profile_walk walk;
+    unsigned char *node_ready, *cell_ready;
     enum contact_valley_law valley_law;   /* contact.h */
 };
 
@@ -130,6 +139,11 @@ static inline void contact_roll_fields(const struct contact_roll *r, size_t i, s
 int contact_table_add_roll(struct contact_table *t, const struct profile *wheel,
                            const struct profile *rail);
 void contact_roll_release(struct contact_roll *r);
+/* Fills cell i (0 ... n_ds - 2: nodes i and i + 1 and the cell's blocks) if it is not yet:
+ * a cache behind a table that is otherwise read only (the program runs one thread). */
+void contact_roll_cell(const struct contact_roll *r, size_t i);
+/* Fills every cell (tests and benchmarks that read the nodes themselves). */
+void contact_roll_fill_all(const struct contact_roll *r);
 /* The geometry at (ds, dphi) in the fields of contact.h (main, second, tread, flange),
  * derivatives included; returns CONTACT_CLAMPED_DS when ds lies outside the nodes. Under
  * the overlap law with dz_m finite (the wheel's dz less gap_ref, contact_point_delta) it

@@ -117,7 +117,6 @@ static void block_bounds(const struct block_range *q, double h, struct contact_r
 int contact_roll_scan_build(struct contact_roll *r)
 {
     size_t nx = r->nx, nb = blocks_of(nx), n_cells = r->n_ds - 1;
-    struct block_range node[2][CONTACT_ROLL_MAX_BLOCKS];   /* of nodes c and c + 1 */
     r->block = malloc(n_cells * nb * sizeof *r->block);
     r->sec_block = malloc(nb * sizeof *r->sec_block);
     if (!r->block || !r->sec_block)
@@ -128,21 +127,24 @@ int contact_roll_scan_build(struct contact_roll *r)
         for (size_t k = k0 + 1; k <= k1; k++)
             r->sec_block[b] = min_of(r->sec_block[b], r->sec_rail[k]);
     }
-    for (size_t i = 0; i < r->n_ds; i++)
-        for (size_t b = 0; b < nb; b++) {
-            size_t k0 = b * CONTACT_ROLL_BLOCK, k1 = k0 + CONTACT_ROLL_BLOCK;
-            node_range(r, i, k0, k1 < nx - 1 ? k1 : nx - 1, &node[i % 2][b]);
-            if (i == 0)
-                continue;
-            struct block_range q;
-            struct contact_roll_block *bl = &r->block[(i - 1) * nb + b];
-            cell_range(&node[(i - 1) % 2][b], &node[i % 2][b], &q);
-            if (!q.open)
-                block_bounds(&q, r->ds_step_m, bl);
-            else   /* never decided: always evaluated */
-                *bl = (struct contact_roll_block){.up0 = -INFINITY, .down0 = -INFINITY};
-        }
     return RQ_OK;
+}
+
+void contact_roll_scan_build_cell(struct contact_roll *r, size_t c)
+{
+    size_t nx = r->nx, nb = blocks_of(nx);
+    for (size_t b = 0; b < nb; b++) {
+        size_t k0 = b * CONTACT_ROLL_BLOCK, k1 = k0 + CONTACT_ROLL_BLOCK < nx - 1 ? k0 + CONTACT_ROLL_BLOCK : nx - 1;
+        struct block_range q0, q1, q;
+        struct contact_roll_block *bl = &r->block[c * nb + b];
+        node_range(r, c, k0, k1, &q0);
+        node_range(r, c + 1, k0, k1, &q1);
+        cell_range(&q0, &q1, &q);
+        if (!q.open)
+            block_bounds(&q, r->ds_step_m, bl);
+        else   /* never decided: always evaluated */
+            *bl = (struct contact_roll_block){.up0 = -INFINITY, .down0 = -INFINITY};
+    }
 }
 
 /* Ranked by G Hermite along ds as exact_at in contact_roll.c, the valleys keep their true
@@ -200,6 +202,7 @@ void contact_roll_scan_start(struct contact_roll_scan *s, const struct contact_r
                              const double b[4], double p)
 {
     size_t nx = r->nx;
+    contact_roll_cell(r, i);
     s->r = r;
     s->n0 = &r->node[i * nx];
     s->n1 = s->n0 + nx;

@@ -50,9 +50,11 @@ struct contact_roll_scan {
     double G[CONTACT_ROLL_MAX_SAMPLES];           /* at the evaluated samples */
 };
 
-/* The blocks' bounds of every cell of r into r->block (r's nodes filled); errors return
+/* The blocks' storage of every cell of r (r->block, r->sec_block); errors return
  * RQ_ERR_RUN. contact_roll_release frees them. */
 int contact_roll_scan_build(struct contact_roll *r);
+/* The blocks' bounds of cell c (between nodes c and c + 1, both filled: contact_roll_cell). */
+void contact_roll_scan_build_cell(struct contact_roll *r, size_t c);
 /* Starts the scan of cell i with the Hermite weights b (profile_hermite_basis at the
  * fraction along ds) and the roll p: classifies the blocks and evaluates G where needed
  * (every sample with r->full_scan). */

@@ -160,6 +160,17 @@ fail:
     return rc;
 }
 
+int profile_copy(struct profile *dst, const struct profile *src)
+{
+    int rc = profile_alloc(dst, src->name ? src->name : "", src->n ? src->n : 1);
+    if (rc != RQ_OK)
+        return rc;
+    memcpy(dst->s_m, src->s_m, src->n * sizeof *dst->s_m);
+    memcpy(dst->z_m, src->z_m, src->n * sizeof *dst->z_m);
+    dst->n = src->n;
+    return RQ_OK;
+}
+
 int profile_rotated(struct profile *dst, const struct profile *src, double angle_rad)
 {
     int rc = profile_alloc(dst, src->name ? src->name : "", src->n);

@@ -41,6 +41,8 @@ int profile_load(struct profile *p, const char *path);
 const char *profile_path(const char *path, const char *params_path, char *buf, size_t size);
 /* A SIMPACK .prw / .prr table, its own options applied, in the frame above. */
 int profile_simpack_load(struct profile *p, const char *path);
+/* dst = a copy of src (its own arrays). */
+int profile_copy(struct profile *dst, const struct profile *src);
 /* dst = src rotated counter-clockwise by angle about its origin (s toward z); it must
  * stay a function of s (an error otherwise). */
 int profile_rotated(struct profile *dst, const struct profile *src, double angle_rad);

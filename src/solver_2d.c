@@ -208,8 +208,9 @@ static int check_state(struct run2d *r, double t, const double *y,
  * Chi-Chi 0.07 g; sine:5:1 0.2 g, sine:2:1 0.35 g; rig-2d: El Centro 0.06, Kobe 0.3 g):
  * the same steps; max Q/P, its 0.05 s value, Delta P / Pbar, the lift, Q and P within
  * 2.2e-6 of their values (many peaks fall on exact samples: at a contact's opening or a
- * bristle's sliding the samples are observed), the status and the peaks' times the same,
- * against the 1.9e-3 by which the default tolerances differ from rtol 1e-9. CPU -8 % to
+ * bristle's sliding the samples are observed), the status and the peaks' times the same; over
+ * the 167 jobs of make paper within 3.5e-5 (Delta P / Pbar, Northridge 0.06 g), against
+ * the 1.9e-3 by which the default tolerances differ from rtol 1e-9. CPU -8 % to
  * -40 % (the 30 s El Centro 0.05 g job 17,240 observations against 60,001). */
 
 /* An observation's doubles, in one order: per wheel its relative displacements, forces,

@@ -140,6 +140,46 @@ static long count_open_cells(const struct contact_roll *r)
     return open;
 }
 
+/* Cells filled on first use (contact_roll_cell) in a scattered order of lookups give the
+ * bytes of a table filled whole beforehand, in node order (as the build once did), and a
+ * fresh table holds no filled cell. */
+static void lazy_order(const char *name, const struct profile *wheel, const struct profile *rail, double half_m,
+                       struct contact_table *fresh)
+{
+    struct contact_table t = {0};
+    if (contact_table_build(&t, wheel, rail, 0.46, -half_m, half_m, 601, 0.0, 1) != RQ_OK ||
+        contact_table_add_roll(&t, wheel, rail) != RQ_OK) {
+        ok(0, "%s: a second table", name);
+        contact_table_release(&t);
+        return;
+    }
+    size_t filled = 0, cells = fresh->roll->n_ds - 1;
+    for (size_t i = 0; i < cells; i++)
+        filled += fresh->roll->cell_ready[i];
+    ok(filled == 0, "%s: a new table has no cell filled (%zu)", name, filled);
+    contact_roll_fill_all(t.roll);
+    long differ = 0, n = 0;
+    for (int law = 0; law < 2; law++) {
+        fresh->roll->valley_law = t.roll->valley_law = law ? CONTACT_VALLEY_OVERLAP : CONTACT_VALLEY_GAP;
+        for (int m = 0; m < 600; m++, n++) {
+            int k = (m * 7919) % 600;
+            double ds = half_m * (-0.95 + 1.9 * k / 600.0), dphi = 1e-3 * (m % 9 - 4);
+            struct contact_geometry a, b;
+            contact_table_lookup_at(fresh, ds, dphi, 0.0, -2e-5, &a);
+            contact_table_lookup_at(&t, ds, dphi, 0.0, -2e-5, &b);
+            differ += memcmp(&a, &b, sizeof a) != 0;
+        }
+    }
+    fresh->roll->valley_law = CONTACT_VALLEY_GAP;
+    filled = 0;
+    for (size_t i = 0; i < cells; i++)
+        filled += fresh->roll->cell_ready[i];
+    ok(differ == 0 && filled > 0 && filled < cells, "%s: %ld lookups in a scattered order, filling %zu of %zu "
+       "cells as they go, are those of the table filled whole, byte for byte (%ld differ)", name, n, filled,
+       cells, differ);
+    contact_table_release(&t);
+}
+
 /* The samples of every node against the wheel's and canted rail's heights by
  * profile_height alone (bisection, node slopes anew: the evaluation before profile.h's
  * walk), bit for bit: every field as contact_roll_fields derives it (contact_roll.h's
@@ -189,6 +229,8 @@ static void test_pair(const char *name, const struct profile *wheel, const struc
         contact_table_release(&t);
         return;
     }
+    lazy_order(name, wheel, rail, half_m, &t);
+    contact_roll_fill_all(t.roll);
     long n = 0, differ = samples_differ(&t, wheel, rail, &n);
     ok(differ == 0 && n > 0, "%s: the gap profiles' eight fields are profile_height's bit for bit (%ld of "
        "%ld samples differ)", name, differ, n);

@@ -2,7 +2,8 @@
  * time and lookup cost, S1002 on 60E1 1:40, the 2D model's one-row table (601 ds nodes
  * over +-30 mm). Goals: the profiles built in <= 20 ms (once per solver run and per
  * campaign worker; 100 ms when each wheel height bisected for its segment and took its
- * node slopes anew, before profile.h's walk) and a lookup <= 1 us (called for every
+ * node slopes anew, before profile.h's walk; 30 ms with every node filled at the build,
+ * before contact_roll_cell) and a lookup <= 1 us (called for every
  * wheel at every right-hand side; 3.5 us when every sample was evaluated, before
  * contact_roll_scan.h). */
 #include "contact.h"
@@ -22,6 +23,8 @@ int main(void)
     double t0 = bench_cpu_s();
     if (contact_table_add_roll(&t, &w, &r) != RQ_OK)
         return 1;
+    double t_lazy = bench_cpu_s();
+    contact_roll_fill_all(t.roll);   /* every cell, as a run meeting all of them would */
     double t1 = bench_cpu_s();
     /* the range of the 2D El Centro run at 0.155 g (ds within 0.2 mm of centre, the
      * rails' roll within 4 mrad, 0.75 mrad rms: mostly the crown and the gauge shoulder,
@@ -37,8 +40,9 @@ int main(void)
         sink += g.gap0_m + g.second.gap0_m;
     }
     double t2 = bench_cpu_s();
-    printf("exact-roll gap profiles (601 nodes x %zu samples): %.1f ms   goal <= 20 ms\n", t.roll->nx,
-           (t1 - t0) * 1e3);
+    printf("exact-roll gap profiles (601 nodes x %zu samples): built in %.1f ms   goal <= 20 ms: %s "
+           "(the cells filled on a lookup's first use; all 600 filled: %.1f ms)\n", t.roll->nx,
+           (t_lazy - t0) * 1e3, t_lazy - t0 <= 0.020 ? "met" : "NOT met", (t1 - t0) * 1e3);
     printf("exact-roll lookup: %.2f us   goal <= 1 us   (checksum %.6g)\n", (t2 - t1) / (double)n * 1e6, sink);
     /* the profiles' node samples, the bulk of a 2D job's memory (4 doubles a sample; 8
      * when every derived field was stored: 19.9 MB, a 2D job's peak 23.6 MB) */
