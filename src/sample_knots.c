@@ -5,13 +5,46 @@
 #include <math.h>
 #include <string.h>
 
-int sample_knots_init(struct sample_knots *k, int n_values)
+int sample_knots_init(struct sample_knots *k, int n_values, const double *tol)
 {
     memset(k, 0, sizeof *k);
     if (n_values < 1 || n_values > SAMPLE_KNOTS_MAX_VALUES)
         return error_run("sample knots: %d values a knot (1 ... %d)", n_values, SAMPLE_KNOTS_MAX_VALUES);
     k->n_values = n_values;
+    memcpy(k->tol, tol, sizeof(double) * (size_t)n_values);
     return RQ_OK;
+}
+
+/* Lagrange weights at t of the m knots from the first-th on. */
+static void weights(const struct sample_knots *k, int first, int m, double t, double *l)
+{
+    for (int i = 0; i < m; i++) {
+        l[i] = 1.0;
+        for (int j = 0; j < m; j++)
+            if (j != i)
+                l[i] *= (t - k->t[first + j]) / (k->t[first + i] - k->t[first + j]);
+    }
+}
+
+/* The check of sample_knots_init on a full set: the cubic against the quadratic of the
+ * last three, at the middle of the last interval. */
+static int smooth_enough(const struct sample_knots *k)
+{
+    double tm = 0.5 * (k->t[SAMPLE_KNOTS - 2] + k->t[SAMPLE_KNOTS - 1]), lc[SAMPLE_KNOTS], lq[SAMPLE_KNOTS - 1];
+    weights(k, 0, SAMPLE_KNOTS, tm, lc);
+    weights(k, 1, SAMPLE_KNOTS - 1, tm, lq);
+    for (int c = 0; c < k->n_values; c++) {
+        if (!(k->tol[c] < INFINITY))
+            continue;
+        double cubic = 0.0, quad = 0.0;
+        for (int i = 0; i < SAMPLE_KNOTS; i++)
+            cubic += lc[i] * k->v[i][c];
+        for (int i = 1; i < SAMPLE_KNOTS; i++)
+            quad += lq[i - 1] * k->v[i][c];
+        if (!(fabs(cubic - quad) <= k->tol[c]))
+            return 0;
+    }
+    return 1;
 }
 
 double sample_knots_last_t(const struct sample_knots *k)
@@ -33,23 +66,18 @@ void sample_knots_push(struct sample_knots *k, double t, const double *v, uint64
     k->regime[k->count] = regime;
     memcpy(k->v[k->count], v, sizeof(double) * (size_t)k->n_values);
     k->count++;
+    k->smooth = k->count == SAMPLE_KNOTS && smooth_enough(k);
 }
 
 int sample_knots_interpolate(const struct sample_knots *k, double t, double *out, uint64_t *regime)
 {
-    if (k->count < SAMPLE_KNOTS || !(t > k->t[SAMPLE_KNOTS - 2] && t <= k->t[SAMPLE_KNOTS - 1]))
+    if (k->count < SAMPLE_KNOTS || !k->smooth || !(t > k->t[SAMPLE_KNOTS - 2] && t <= k->t[SAMPLE_KNOTS - 1]))
         return 0;
     for (int i = 1; i < SAMPLE_KNOTS; i++)
         if (k->regime[i] != k->regime[0])
             return 0;
-    /* Lagrange weights l_i(t) = prod_{j != i} (t - t_j) / (t_i - t_j) */
     double l[SAMPLE_KNOTS];
-    for (int i = 0; i < SAMPLE_KNOTS; i++) {
-        l[i] = 1.0;
-        for (int j = 0; j < SAMPLE_KNOTS; j++)
-            if (j != i)
-                l[i] *= (t - k->t[j]) / (k->t[i] - k->t[j]);
-    }
+    weights(k, 0, SAMPLE_KNOTS, t, l);
     for (int c = 0; c < k->n_values; c++) {
         double s = 0.0;
         for (int i = 0; i < SAMPLE_KNOTS; i++)

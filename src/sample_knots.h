@@ -20,6 +20,14 @@
 #include <stdint.h>
 
 #define SAMPLE_KNOTS 4                  /* a cubic */
+/* The models' tolerances (sample_knots_init): Q and P SAMPLE_KNOTS_FORCE_TOL of the static
+ * wheel load (so Q/P within about that: at 1e-5 the 3D model at 100 km/h, whose P carries
+ * the irregularities' 50-100 Hz, failed the check in almost every step; at 3e-4 its max
+ * Q/P was 5e-3 low on one Northridge job), the wheel's ds and lift SAMPLE_KNOTS_LENGTH_TOL_M;
+ * the others follow them (no index reads them; the energy's check has a share of the
+ * work as its margin). */
+#define SAMPLE_KNOTS_FORCE_TOL 1e-4
+#define SAMPLE_KNOTS_LENGTH_TOL_M 1e-7
 #define SAMPLE_KNOTS_MAX_VALUES 64
 
 struct sample_knots {
@@ -28,18 +36,28 @@ struct sample_knots {
     double t[SAMPLE_KNOTS];
     uint64_t regime[SAMPLE_KNOTS];
     double v[SAMPLE_KNOTS][SAMPLE_KNOTS_MAX_VALUES];
+    double tol[SAMPLE_KNOTS_MAX_VALUES];   /* the interpolation's tolerance per value */
+    int smooth;                         /* the last interval passed the check below */
 };
 
-/* Empty, for n_values (1 ... SAMPLE_KNOTS_MAX_VALUES) doubles a knot. Returns RQ_OK or
- * RQ_ERR_RUN (too many values). */
-int sample_knots_init(struct sample_knots *k, int n_values);
+/* Empty, for n_values (1 ... SAMPLE_KNOTS_MAX_VALUES) doubles a knot, each with its
+ * tolerance tol[c] (INFINITY: not checked). Where the observation turns faster than its
+ * state (a contact point passing from the crown to the shoulder moves the contact angle,
+ * and so Q, within a step), a cubic through knots one step apart misses a peak although
+ * no flag changes: so at each new knot the cubic through the last four and the quadratic
+ * through the last three are compared at the middle of the last interval (their
+ * difference is the quadratic's error there, to leading order, and bounds the cubic's),
+ * and the interval's samples are interpolated only if every value agrees within its
+ * tolerance. Returns RQ_OK or RQ_ERR_RUN (too many values). */
+int sample_knots_init(struct sample_knots *k, int n_values, const double *tol);
 /* The time of the last knot; -INFINITY when there is none. */
 double sample_knots_last_t(const struct sample_knots *k);
 /* Appends a knot at t (after the last one; an earlier or equal t is ignored: knots stay
  * in strictly increasing time), dropping the oldest of a full set. */
 void sample_knots_push(struct sample_knots *k, double t, const double *v, uint64_t regime);
 /* 1 and out[n_values] the cubic's values at t, *regime the knots' one, when t lies in
- * (t[2], t[3]] of four knots of one regime; 0 otherwise (out untouched). */
+ * (t[2], t[3]] of four knots of one regime that passed the tolerance check; 0 otherwise
+ * (out untouched). */
 int sample_knots_interpolate(const struct sample_knots *k, double t, double *out, uint64_t *regime);
 
 #endif

@@ -282,6 +282,18 @@ static int unpack(const double *v, uint64_t word, struct model2d_observation *ob
     return (int)(word & 1);
 }
 
+/* The interpolation's tolerances (sample_knots.h) in pack's order. */
+static void sample_tolerances(const struct model2d *m, double *tol)
+{
+    for (int c = 0; c < OBSERVATION_VALUES; c++)
+        tol[c] = INFINITY;
+    for (int w = 0; w < MODEL2D_WHEELS; w++) {
+        double *t = tol + w * WHEEL_VALUES;   /* RQ_WHEEL_SCALARS' order */
+        t[0] = t[5] = SAMPLE_KNOTS_LENGTH_TOL_M;
+        t[3] = t[4] = SAMPLE_KNOTS_FORCE_TOL * m->static_wheel_load_n;
+    }
+}
+
 /* The exact observation at t, y, kept as a knot when it is the latest. */
 static int observe_knot(struct run2d *r, double t, const double *y, struct model2d_observation *ob)
 {
@@ -536,7 +548,9 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
         history_header(&r.model, r.hist.fp);
     }
     r.model.ground = &rec;
-    if ((rc = sample_knots_init(&r.knots, OBSERVATION_VALUES)) < 0)
+    double tol[OBSERVATION_VALUES];
+    sample_tolerances(&r.model, tol);
+    if ((rc = sample_knots_init(&r.knots, OBSERVATION_VALUES, tol)) < 0)
         goto done;
     rc = integrate(&r, &k, t_end, y, &st);
     out->steps = (double)st.steps;

@@ -741,7 +741,7 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     /* the leading wheelset starts at x = 0, where the fade-in begins */
     r->model.x0_m = -r->model.x_body_m[MODEL3D_WHEELSET_0];
     r->model.ground = k.earthquake ? &rec : NULL;
-    if ((rc = sample_knots_init(&r->knots, OBSERVATION3D_VALUES)) < 0)
+    if ((rc = observation3d_knots_init(&r->knots, r->model.static_wheel_load_n)) < 0)
         goto done;
     rc = integrate(r, &k, t_end, y, &st);
     out->observations = (double)r->observations;

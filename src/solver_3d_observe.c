@@ -2,6 +2,7 @@
 #include "solver_3d_observe.h"
 #include "model3d_fe.h"
 
+#include <math.h>
 #include <string.h>
 
 int solver3d_eval(const struct model3d *m, double t, const double *y, double *ydot,
@@ -44,6 +45,19 @@ void observation3d_pack(const struct observation3d *o, double *v)
         *v++ = o->stop_travel_m[i];
         *v++ = o->stop_force_n[i];
     }
+}
+
+int observation3d_knots_init(struct sample_knots *k, double static_wheel_load_n)
+{
+    double tol[OBSERVATION3D_VALUES];
+    for (int c = 0; c < OBSERVATION3D_VALUES; c++)
+        tol[c] = INFINITY;
+    for (int w = 0; w < MODEL3D_WHEELS; w++) {
+        double *t = tol + 5 * w;   /* observation3d_pack's order: ds, Q, P, lift, dphi */
+        t[0] = t[3] = SAMPLE_KNOTS_LENGTH_TOL_M;
+        t[1] = t[2] = SAMPLE_KNOTS_FORCE_TOL * static_wheel_load_n;
+    }
+    return sample_knots_init(k, OBSERVATION3D_VALUES, tol);
 }
 
 #define WHEEL_BITS 5

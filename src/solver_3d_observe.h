@@ -15,6 +15,7 @@
 #define RQ_SOLVER_3D_OBSERVE_H
 
 #include "model3d.h"
+#include "sample_knots.h"
 
 #include <stdint.h>
 
@@ -34,6 +35,8 @@ void observation3d_at(const struct model3d *m, double t, const double *y, struct
 /* Doubles of an observation (what the run reads of it), OBSERVATION3D_VALUES of them. */
 #define OBSERVATION3D_VALUES (5 * MODEL3D_WHEELS + 4)
 void observation3d_pack(const struct observation3d *o, double *v);
+/* Empty knots of these values with sample_knots.h's tolerances (Q, P, ds and lift). */
+int observation3d_knots_init(struct sample_knots *k, double static_wheel_load_n);
 /* Its flags as one word: where any differs between two knots the observation has a kink
  * or a jump between them (a zone opening, a bristle sliding, a stop closing); bit 0 a
  * wheel clamped, beyond the first order or derailed (the run stops at such a sample). */

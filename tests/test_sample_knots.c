@@ -31,9 +31,10 @@ static void knots_alone(void)
     struct sample_knots k;
     double out[2] = {0, 0};
     uint64_t word = 0;
-    ok(sample_knots_init(&k, 2) == RQ_OK, "init");
-    ok(sample_knots_init(&k, SAMPLE_KNOTS_MAX_VALUES + 1) != RQ_OK, "too many values refused");
-    ok(sample_knots_init(&k, 2) == RQ_OK && isinf(sample_knots_last_t(&k)), "no knot: last t -inf");
+    static const double loose[SAMPLE_KNOTS_MAX_VALUES + 1] = {INFINITY, 1.0};
+    ok(sample_knots_init(&k, 2, loose) == RQ_OK, "init");
+    ok(sample_knots_init(&k, SAMPLE_KNOTS_MAX_VALUES + 1, loose) != RQ_OK, "too many values refused");
+    ok(sample_knots_init(&k, 2, loose) == RQ_OK && isinf(sample_knots_last_t(&k)), "no knot: last t -inf");
     const double t[] = {0.1, 0.13, 0.2, 0.27, 0.3};
     for (int i = 0; i < 3; i++)
         push_cubic(&k, t[i], 5);
@@ -56,6 +57,38 @@ static void knots_alone(void)
     is_close(out[0], cubic(0.29, 0), 1e-13, "... still the cubic");
     push_cubic(&k, 0.33, 6);
     ok(!sample_knots_interpolate(&k, 0.31, out, &word), "a knot of another regime: not interpolated");
+}
+
+/* The check against the quadratic: a cubic's knots pass a tolerance above the two
+ * interpolants' difference at the interval's middle and fail one below it; a quadratic's
+ * pass any (the cubic through them is the quadratic). */
+static void tolerance_check(void)
+{
+    const double t[] = {0.1, 0.13, 0.2, 0.27};
+    double tm = 0.235, lq[3], quad = 0.0;
+    /* the quadratic through the last three knots of cubic(., 0), at tm */
+    for (int i = 0; i < 3; i++) {
+        lq[i] = 1.0;
+        for (int j = 0; j < 3; j++)
+            if (j != i)
+                lq[i] *= (tm - t[1 + j]) / (t[1 + i] - t[1 + j]);
+        quad += lq[i] * cubic(t[1 + i], 0);
+    }
+    double gap = fabs(cubic(tm, 0) - quad), out[2];
+    uint64_t word;
+    for (int pass = 0; pass < 3; pass++) {
+        struct sample_knots k;
+        double tol[2] = {pass == 0 ? 1.1 * gap : pass == 1 ? 0.9 * gap : 1e-12, INFINITY};
+        sample_knots_init(&k, 2, tol);
+        for (int i = 0; i < 4; i++) {
+            double v[2] = {pass == 2 ? 1.0 + 2.0 * t[i] - 3.0 * t[i] * t[i] : cubic(t[i], 0), cubic(t[i], 1)};
+            sample_knots_push(&k, t[i], v, 0);
+        }
+        int got = sample_knots_interpolate(&k, 0.25, out, &word);
+        ok(got == (pass != 1), "%s: %s (their difference %.3g)", pass == 0 ? "a cubic, tolerance 1.1 times the "
+           "interpolants' difference" : pass == 1 ? "a cubic, 0.9 times it" : "a quadratic, any tolerance",
+           got ? "interpolated" : "observed", gap);
+    }
 }
 
 static int solve(int model3d, const char *sampling, struct peaks *p)
@@ -96,6 +129,7 @@ static void against_exact(int model3d, double rel)
 int main(void)
 {
     knots_alone();
+    tolerance_check();
     against_exact(0, 1e-5);
     against_exact(1, 1e-4);
     return tap_done();
