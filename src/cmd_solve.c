@@ -7,10 +7,13 @@
 #include "solver.h"
 #include "textfile.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 static const char solve_usage[] =
     "usage: railquake solve [--out FILE] [--history FILE] [--reproducible] [JOB.job] [key=value...]\n"
@@ -38,13 +41,30 @@ static const struct cli_option solve_options[] = {
     {"out", OPT_OUT, "FILE"}, {"history", OPT_HISTORY, "FILE"},
     {"reproducible", OPT_REPRODUCIBLE, NULL}, {0}};
 
-/* A job file named ID.job (as the queue names them) whose inputs now give another ID. */
+/* A job file named ID.job (as the queue names them) whose inputs now give another ID.
+ * Its paths are relative to the project it was planned in: a queue's job file run from
+ * elsewhere finds other files or none, so the message names that project. */
 static int check_planned_id(const char *path, const char *id)
 {
     const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
     size_t n = strlen(base);
     if (n != 20 || strcmp(base + 16, ".job") || !job_id_valid(base, 16) || !strncmp(base, id, 16))
         return RQ_OK;
+    char project[PATH_MAX] = "", here[PATH_MAX];
+    char *real = realpath(path, NULL);
+    const char *queue = real ? strstr(real, "/queue/") : NULL, *jobs = NULL;
+    for (const char *at = real; queue && (at = strstr(at, "/jobs/")) && at < queue; at++)
+        jobs = at;
+    int elsewhere = jobs && (size_t)(jobs - real) < sizeof project && getcwd(here, sizeof here);
+    if (elsewhere) {
+        snprintf(project, sizeof project, "%.*s", (int)(jobs - real), real);
+        elsewhere = strcmp(project, here) != 0;
+    }
+    free(real);
+    if (elsewhere)
+        return error_input(path, 0, "its inputs give job %s, not the one it was planned as: run it from "
+                           "its project's directory %s (its records and params are relative to it), or "
+                           "plan the campaign again if they changed", id, project);
     return error_input(path, 0, "its inputs changed since it was planned (its params file, record "
                        "manifest or the solver version now make it job %s): plan the campaign "
                        "again, which queues that job and reports this one stale", id);
@@ -93,13 +113,14 @@ int cmd_solve(int argc, char **argv)
     peaks.pga_gal = job.pga_g * 100.0 * RQ_G_M_S2;
     peaks.speed_kmh = job.speed_kmh;
     peaks.duration_s = job.duration_s;
-    /* a queued job file is named by the ID its inputs gave when it was planned: inputs
-     * that changed since (a params file, a manifest, the solver) would give a result under
-     * a name it does not have */
-    if (job_path && (rc = check_planned_id(job_path, job.id)) < 0)
-        goto done;
     /* every key known before any work: a misspelt one is not found after the run */
     if ((rc = solver_check_keys(&job)) < 0)
+        goto done;
+    /* a queued job file is named by the ID its inputs gave when it was planned: inputs
+     * that changed since (a params file, a manifest, the solver) would give a result under
+     * a name it does not have. Keys given on the command line make another job, with its
+     * own ID, on purpose: its row goes to stdout or --out, never to the queue */
+    if (job_path && nwords == 0 && (rc = check_planned_id(job_path, job.id)) < 0)
         goto done;
     /* where the row goes, before any work: a missing or read-only directory fails now,
      * not after the run (the row itself is written to a temporary name when it is done) */

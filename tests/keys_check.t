@@ -174,6 +174,24 @@ sed 's|^wheel_profile |whee_profile_unused |' "$RQ_TOP/models/crh-2d.params" >no
 rq solve model=2d params=noprof.params record=sine:5:2 pga_g=0.01 >/dev/null 2>e
 check "a params file without wheel_profile: missing, with no other key named as meant" \
     sh -c "[ $? -eq 2 ] && grep -q \"missing key 'wheel_profile'\" e && ! grep -q \"is 'rail_profile' here meant\" e"
+# a queued job file with a key word: the word is checked and named as the command line's
+# (it makes another job, whose row goes to stdout); run from another directory, the job's
+# relative paths are not its project's: the message names that directory
+cp "$RQ_TOP/models/crh-2d.params" own.params
+printf 'model = 2d\nparams = own.params\nrecords = sine:5:2\npga_g = 0.01\nduration_s = 0.05\n' >jobs/q2.campaign
+rq plan jobs/q2.campaign >/dev/null 2>&1
+qj=$(ls jobs/q2/queue/pending/*.job | head -1)
+rq solve "$qj" sampling=fast >o 2>e
+check "a queued job with a bad key word: exit 2 at the command line" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^command line: error: sampling 'fast'\" e && ! grep -q 'plan the campaign' e"
+rq solve "$qj" pga_g=0.02 >o 2>e
+check "... with a valid one: another job, run (its own ID in the row)" \
+    sh -c "[ $? -eq 0 ] && ! grep -q \"^$(basename "$qj" .job),\" o && grep -q ',0.02,' o"
+mkdir -p elsewhere   # where own.params is another file
+sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15031/' own.params >elsewhere/own.params
+(cd elsewhere && "$RQ_BIN" solve "../$qj" >../o 2>../e)
+check "... run from another directory: exit 2 naming its project's directory" \
+    sh -c "[ $? -eq 2 ] && grep -q \"run it from its project's directory $(pwd -P)\" e"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
