@@ -53,9 +53,11 @@ const char *const solver_sampling_names[2] = {"knots", "exact"};
 int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *names, int n, const char **out)
 {
     int index;
-    if (!kvfile_find(kv, key))
-        return RQ_OK;
-    int rc = kvfile_get_choice(kv, key, NULL, names, n, &index);
+    const char *given;
+    int rc = kvfile_get_string(kv, key, &given, 0);   /* asked for: a misspelling's suggestion */
+    if (rc != 0)
+        return rc < 0 ? rc : RQ_OK;
+    rc = kvfile_get_choice(kv, key, NULL, names, n, &index);
     if (rc < 0)
         return rc;
     *out = names[index];

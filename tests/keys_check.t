@@ -22,6 +22,11 @@ timeout 10 "$RQ_BIN" solve model=test pga_g=0.05 test_mode=sleep test_sleep_s=30
 check "test model: a misspelt key is refused before the outcome (exit 2, not the 30 s sleep)" \
     sh -c "[ $? -eq 2 ] && grep -q \"unknown key 'test_slep_s'\" '$T/e'"
 
+rq solve model=2d record=sine:5:2 pga_g=0.01 duration_s=0.05 samplin=exact >"$T/o" 2>"$T/e"
+check "a misspelt choice key is answered with it (samplin: sampling)" grep -q "did you mean 'sampling'" "$T/e"
+rq solve model=3d state=C record=sine:5:2 pga_g=0.01 duration_s=0.05 trak=fe >"$T/o" 2>"$T/e"
+check "... on the 3D model too (trak: track)" grep -q "did you mean 'track'" "$T/e"
+
 rq solve model=2d record=sine:5:2 pga_g=0.01 pga_g=0.02 >"$T/o" 2>"$T/e"
 check "a key given twice on the command line: exit 2" [ $? -eq 2 ]
 check "... saying so" grep -q "key 'pga_g' given twice" "$T/e"
