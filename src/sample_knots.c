@@ -54,6 +54,7 @@ double sample_knots_last_t(const struct sample_knots *k)
 
 void sample_knots_push(struct sample_knots *k, double t, const double *v, uint64_t regime)
 {
+    k->observations++;
     if (!(t > sample_knots_last_t(k)))
         return;
     if (k->count == SAMPLE_KNOTS) {
@@ -67,6 +68,21 @@ void sample_knots_push(struct sample_knots *k, double t, const double *v, uint64
     memcpy(k->v[k->count], v, sizeof(double) * (size_t)k->n_values);
     k->count++;
     k->smooth = k->count == SAMPLE_KNOTS && smooth_enough(k);
+}
+
+int sample_knots_wanted(struct sample_knots *k)
+{
+    if (k->backoff > 0) {
+        k->backoff--;
+        return 0;
+    }
+    return 1;
+}
+
+void sample_knots_knot_taken(struct sample_knots *k)
+{
+    if (k->count == SAMPLE_KNOTS && !k->smooth)
+        k->backoff = SAMPLE_KNOTS_BACKOFF;
 }
 
 int sample_knots_interpolate(const struct sample_knots *k, double t, double *out, uint64_t *regime)

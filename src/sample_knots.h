@@ -38,6 +38,8 @@ struct sample_knots {
     double v[SAMPLE_KNOTS][SAMPLE_KNOTS_MAX_VALUES];
     double tol[SAMPLE_KNOTS_MAX_VALUES];   /* the interpolation's tolerance per value */
     int smooth;                         /* the last interval passed the check below */
+    int backoff;                        /* steps left without knots (sample_knots_wanted) */
+    long observations;                  /* knots pushed (the exact observations) */
 };
 
 /* Empty, for n_values (1 ... SAMPLE_KNOTS_MAX_VALUES) doubles a knot, each with its
@@ -53,8 +55,16 @@ int sample_knots_init(struct sample_knots *k, int n_values, const double *tol);
 /* The time of the last knot; -INFINITY when there is none. */
 double sample_knots_last_t(const struct sample_knots *k);
 /* Appends a knot at t (after the last one; an earlier or equal t is ignored: knots stay
- * in strictly increasing time), dropping the oldest of a full set. */
+ * in strictly increasing time), dropping the oldest of a full set; counts an observation. */
 void sample_knots_push(struct sample_knots *k, double t, const double *v, uint64_t regime);
+/* Whether a knot at this step's end is worth its observation: not for SAMPLE_KNOTS_BACKOFF
+ * steps after one failed the check (sample_knots_knot_taken), since the step's samples
+ * are then observed as well (on the 3D model at 200 km/h half the knots failed: more
+ * observations than samples); counts those steps down. */
+#define SAMPLE_KNOTS_BACKOFF 4
+int sample_knots_wanted(struct sample_knots *k);
+/* After a knot at a step's end was pushed: a failed check starts the backoff. */
+void sample_knots_knot_taken(struct sample_knots *k);
 /* 1 and out[n_values] the cubic's values at t, *regime the knots' one, when t lies in
  * (t[2], t[3]] of four knots of one regime that passed the tolerance check; 0 otherwise
  * (out untouched). */

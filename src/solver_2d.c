@@ -62,7 +62,6 @@ struct run2d {
     long stop_impacts;
     double max_stop_force_n;
     struct sample_knots knots;      /* the last exact observations (sample_knots.h) */
-    long observations;              /* exact observations: samples and knots */
 };
 
 /* ---- callbacks (no I/O in rhs and roots) ---------------------------------------- */
@@ -299,7 +298,6 @@ static int observe_knot(struct run2d *r, double t, const double *y, struct model
 {
     double v[OBSERVATION_VALUES];
     int clamped = model2d_observe(&r->model, y, ob);
-    r->observations++;
     pack(ob, v);
     sample_knots_push(&r->knots, t, v, regime_of(ob, clamped));
     return clamped;
@@ -307,8 +305,12 @@ static int observe_knot(struct run2d *r, double t, const double *y, struct model
 
 static int knot2d(double t, const double *y, void *user)
 {
+    struct run2d *r = user;
     struct model2d_observation ob;
-    observe_knot(user, t, y, &ob);
+    if (sample_knots_wanted(&r->knots)) {
+        observe_knot(r, t, y, &ob);
+        sample_knots_knot_taken(&r->knots);
+    }
     return 0;
 }
 
@@ -561,7 +563,7 @@ int solver_run_2d(struct job *job, const char *history_path, struct peaks *out)
     out->states = st.states;
     out->jac_nnz = st.jac_nnz;
     out->klu_cpu_s = strcmp(k.integrator, "zhai") ? st.klu_cpu_s : NAN;
-    out->observations = (double)r.observations;
+    out->observations = (double)r.knots.observations;
     if (rc == SOLVE2D_DIVERGED)
         rc = error_run("%s (%s integrator%s)", r.diverged, k.integrator,
                        strcmp(k.integrator, "zhai") ? "" : ": try a smaller dt_s");

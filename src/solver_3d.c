@@ -85,7 +85,6 @@ struct run3d {
     long stop_impacts;
     double max_stop_force_n;
     struct sample_knots knots;      /* the last exact observations (sample_knots.h) */
-    long observations;              /* exact observations: samples and knots */
 };
 
 struct keys3d {
@@ -221,20 +220,12 @@ static int wheel_state(const struct model3d *m, const double *y, const struct mo
     return 0;
 }
 
-/* The exact observation at t, y, kept as a knot when it is the latest (sample_knots.h). */
-static void observe_knot(struct run3d *r, double t, const double *y, struct observation3d *ob)
-{
-    double v[OBSERVATION3D_VALUES];
-    observation3d_at(&r->model, t, y, ob);
-    r->observations++;
-    observation3d_pack(ob, v);
-    sample_knots_push(&r->knots, t, v, observation3d_regime(ob));
-}
-
 static int knot3d(double t, const double *y, void *user)
 {
+    struct run3d *r = user;
     struct observation3d ob;
-    observe_knot(user, t, y, &ob);
+    if (sample_knots_wanted(&r->knots))
+        observation3d_knot(&r->model, &r->knots, t, y, &ob, 1);
     return 0;
 }
 
@@ -249,7 +240,7 @@ static int sample3d(double t, const double *y, void *user)
     if (sample_knots_interpolate(&r->knots, t, v, &word) && !(word & 1))
         observation3d_unpack(v, word, &ob);
     else
-        observe_knot(r, t, y, &ob);
+        observation3d_knot(&r->model, &r->knots, t, y, &ob, 0);
     int wheel = -1, status = wheel_state(&r->model, y, wh, &wheel);
     if (status == SOLVE3D_DIVERGED) {
         r->t_stop = t;
@@ -744,7 +735,7 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     if ((rc = observation3d_knots_init(&r->knots, r->model.static_wheel_load_n)) < 0)
         goto done;
     rc = integrate(r, &k, t_end, y, &st);
-    out->observations = (double)r->observations;
+    out->observations = (double)r->knots.observations;
     out->steps = (double)st.steps;
     out->rhs_evals = (double)st.rhs_evals;
     out->jac_evals = (double)st.jac_evals;

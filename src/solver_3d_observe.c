@@ -47,6 +47,17 @@ void observation3d_pack(const struct observation3d *o, double *v)
     }
 }
 
+void observation3d_knot(const struct model3d *m, struct sample_knots *k, double t, const double *y,
+                        struct observation3d *o, int step_end)
+{
+    double v[OBSERVATION3D_VALUES];
+    observation3d_at(m, t, y, o);
+    observation3d_pack(o, v);
+    sample_knots_push(k, t, v, observation3d_regime(o));
+    if (step_end)
+        sample_knots_knot_taken(k);
+}
+
 int observation3d_knots_init(struct sample_knots *k, double static_wheel_load_n)
 {
     double tol[OBSERVATION3D_VALUES];

@@ -35,6 +35,10 @@ void observation3d_at(const struct model3d *m, double t, const double *y, struct
 /* Doubles of an observation (what the run reads of it), OBSERVATION3D_VALUES of them. */
 #define OBSERVATION3D_VALUES (5 * MODEL3D_WHEELS + 4)
 void observation3d_pack(const struct observation3d *o, double *v);
+/* The exact observation at t, y, pushed as a knot (kept when it is the latest);
+ * step_end: a step's end's, whose check may start the backoff (sample_knots.h). */
+void observation3d_knot(const struct model3d *m, struct sample_knots *k, double t, const double *y,
+                        struct observation3d *o, int step_end);
 /* Empty knots of these values with sample_knots.h's tolerances (Q, P, ds and lift). */
 int observation3d_knots_init(struct sample_knots *k, double static_wheel_load_n);
 /* Its flags as one word: where any differs between two knots the observation has a kink
