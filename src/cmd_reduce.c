@@ -192,8 +192,8 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
     size_t n[3] = {0, 0, 0};
     for (size_t i = 0; i < s->count; i++)
         n[s->rows[i].p.state[0] - 'A']++;
-    printf("reduce %s: %zu job results (A %zu, B %zu, C %zu), %zu State C curves\n", p->name,
-           s->count, n[0], n[1], n[2], t->curves);
+    printf("reduce %s: %zu job results (A %zu, B %zu, C %zu), %zu State C curve%s\n", p->name,
+           s->count, n[0], n[1], n[2], t->curves, t->curves == 1 ? "" : "s");
     if (s->stale)
         printf("%zu results of stale jobs (in the queue's stale/) left out\n", s->stale);
     if (s->replaced)

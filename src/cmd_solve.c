@@ -22,8 +22,9 @@ static const char solve_usage[] =
     "  --out FILE       write to FILE (temporary name, fsync, rename) instead of stdout\n"
     "  --history FILE   write the time history of all DOF and contact forces\n"
     "  --reproducible   leave the timing columns empty, so the same job gives the same bytes\n"
-    "Job keys: model (2d|3d|test), state (A|B|C), record (manifest, data file or\n"
-    "sine:CYCLES:FREQ_HZ), pga_g or pga_gal, speed_kmh, duration_s, seed, params, and the\n"
+    "Job keys: model (2d|3d|test), state (A|B|C), record (manifest, data file,\n"
+    "sine:CYCLES:FREQ_HZ or stochastic:SITE[:SEED]), pga_g or pga_gal, speed_kmh,\n"
+    "duration_s, seed, params, and the\n"
     "model's own keys (see models/README.md); a solver key may be spelt as in a campaign,\n"
     "solver.KEY=VALUE. Options may come before or after the keys.\n"
     "Exit: 0 ok, 1 run failed, 2 bad input.\n";
