@@ -140,6 +140,16 @@ static long count_open_cells(const struct contact_roll *r)
     return open;
 }
 
+/* The 2D model's one-row table over +-half_m with its gap profiles; 0 (released) if not. */
+static int roll_table(struct contact_table *t, const struct profile *wheel, const struct profile *rail, double half_m)
+{
+    if (contact_table_build(t, wheel, rail, 0.46, -half_m, half_m, 601, 0.0, 1) == RQ_OK &&
+        contact_table_add_roll(t, wheel, rail) == RQ_OK)
+        return 1;
+    contact_table_release(t);
+    return 0;
+}
+
 /* Cells filled on first use (contact_roll_cell) in a scattered order of lookups give the
  * bytes of a table filled whole beforehand, in node order (as the build once did), and a
  * fresh table holds no filled cell. */
@@ -147,12 +157,8 @@ static void lazy_order(const char *name, const struct profile *wheel, const stru
                        struct contact_table *fresh)
 {
     struct contact_table t = {0};
-    if (contact_table_build(&t, wheel, rail, 0.46, -half_m, half_m, 601, 0.0, 1) != RQ_OK ||
-        contact_table_add_roll(&t, wheel, rail) != RQ_OK) {
-        ok(0, "%s: a second table", name);
-        contact_table_release(&t);
+    if (!ok(roll_table(&t, wheel, rail, half_m), "%s: a second table", name))
         return;
-    }
     size_t filled = 0, cells = fresh->roll->n_ds - 1;
     for (size_t i = 0; i < cells; i++)
         filled += fresh->roll->cell_ready[i];
@@ -223,12 +229,8 @@ static void test_pair(const char *name, const struct profile *wheel, const struc
 {
     struct contact_table t = {0};
     struct tally y = {0};
-    if (contact_table_build(&t, wheel, rail, 0.46, -half_m, half_m, 601, 0.0, 1) != RQ_OK ||
-        contact_table_add_roll(&t, wheel, rail) != RQ_OK) {
-        ok(0, "%s: one-row table with its gap profiles", name);
-        contact_table_release(&t);
+    if (!ok(roll_table(&t, wheel, rail, half_m), "%s: one-row table with its gap profiles", name))
         return;
-    }
     lazy_order(name, wheel, rail, half_m, &t);
     contact_roll_fill_all(t.roll);
     long n = 0, differ = samples_differ(&t, wheel, rail, &n);
