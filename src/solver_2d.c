@@ -202,15 +202,12 @@ static int check_state(struct run2d *r, double t, const double *y,
 /* ---- the samples between exact observations (sample_knots.h) ------------------------ *
  * CVODE's steps are 1.5-3 ms on this model, so three to six of the 0.5 ms samples fall in
  * a step: one exact observation at the step's end replaces them. Measured against
- * sampling = exact (every sample observed) on eleven jobs (crh-2d: El Centro 0.05, 0.2
- * with vertical_ratio 0.667, 0.35 and 0.6 g; Kobe Kakogawa 0.25 and 0.5 g; Tianjin 0.1 g;
- * Chi-Chi 0.07 g; sine:5:1 0.2 g, sine:2:1 0.35 g; rig-2d: El Centro 0.06, Kobe 0.3 g):
- * the same steps; max Q/P, its 0.05 s value, Delta P / Pbar, the lift, Q and P within
- * 2.2e-6 of their values (many peaks fall on exact samples: at a contact's opening or a
- * bristle's sliding the samples are observed), the status and the peaks' times the same; over
- * the 167 jobs of make paper within 3.5e-5 (Delta P / Pbar, Northridge 0.06 g), against
- * the 1.9e-3 by which the default tolerances differ from rtol 1e-9. CPU -8 % to
- * -40 % (the 30 s El Centro 0.05 g job 17,240 observations against 60,001). */
+ * sampling = exact (every sample observed): the same steps; over the 167 jobs of make
+ * paper and the 315 of make fragility every index within 3.5e-5 of its value (Delta P /
+ * Pbar, Northridge 0.06 g), the thresholds within 0.0004 gal, the statuses the same and
+ * the times of max Q/P and Delta P / Pbar but 18 of 964 (a neighbouring sample), against the 1.9e-3 by which the default tolerances differ from rtol
+ * 1e-9; the campaigns' CPU about half (the 30 s El Centro 0.05 g job: 17,240 observations
+ * against 60,001). */
 
 /* An observation's doubles, in one order: per wheel its relative displacements, forces,
  * lift, zones' fields and energy; then the energy, the stop's travel and force. */

@@ -3,14 +3,14 @@
  * rigid and lumped tracks, on the FE track model3d_fe.h), the wheels' contact, the bump
  * stops' travel and force; packed into doubles and a regime word for interpolation.
  *
- * Measured against sampling = exact (every sample observed): the same steps; at rest
- * (lumped: El Centro 0.1, 0.4 g, Tianjin 0.1 g, Kobe Kakogawa 0.6 g; rigid and FE, El
- * Centro 0.1 g) the indices within 1.4e-5 of their values (max Q/P within 1e-5), CPU -16
- * to -51 %; at speed, where irregularities put 50-100 Hz into P, State A at 100 km/h
- * (lumped, 10 s) within 2.1e-4 and B at 200 km/h (5 s) ΔP/P̄ 4.8e-4 off (max Q/P 1e-5
- * and 0), against the default tolerances' own 1.1e-3 and 3.8e-3 from rtol 1e-9 / atol
- * 1e-11 (the knots as close to that reference: 0.93e-3 and 4.3e-3); at 300 km/h the steps
- * (0.3 ms) hold less than two samples, so no knot is taken and the rows are the same. */
+ * Measured against sampling = exact (every sample observed), the same steps: over the
+ * lumped design grid (246 jobs, seed 1) the indices within 1.4e-4 at rest and 8.4e-4 at
+ * 100 km/h (max Q/P of Northridge 0.1 g: 1.0e-3 from exact sampling, which is itself
+ * 3.8e-3 from rtol 1e-9 / atol 1e-11), at 200-400 km/h the same (the 2 m mean within 1e-6:
+ * the steps, 0.3-0.5 ms, hold less than two samples); make table6's cells within 1e-3;
+ * CPU at rest about half (El Centro 0.1 g, 30 s, lumped: 0.82 against 1.67 s), at
+ * 100 km/h -10 to -25 %. Without sample_knots.h's tolerance check a crown-to-shoulder
+ * passage at 100 km/h left max Q/P 8.3e-3 low. */
 #ifndef RQ_SOLVER_3D_OBSERVE_H
 #define RQ_SOLVER_3D_OBSERVE_H
 
