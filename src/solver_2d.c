@@ -205,9 +205,10 @@ static int check_state(struct run2d *r, double t, const double *y,
  * sampling = exact (every sample observed): the same steps; over the 167 jobs of make
  * paper and the 315 of make fragility every index within 3.5e-5 of its value (Delta P /
  * Pbar, Northridge 0.06 g), the thresholds within 0.0004 gal, the statuses the same and
- * the times of max Q/P and Delta P / Pbar but 18 of 964 (a neighbouring sample), against the 1.9e-3 by which the default tolerances differ from rtol
- * 1e-9; the campaigns' CPU about half (the 30 s El Centro 0.05 g job: 17,240 observations
- * against 60,001). */
+ * the times of max Q/P and Delta P / Pbar but 18 of 964 (a neighbouring sample),
+ * against the 1.9e-3 by which the default tolerances differ from rtol 1e-9; the
+ * campaigns' CPU about half (the 30 s El Centro 0.05 g job: 17,240 observations against
+ * 60,001). */
 
 /* An observation's doubles, in one order: per wheel its relative displacements, forces,
  * lift, zones' fields and energy; then the energy, the stop's travel and force. */
