@@ -27,7 +27,6 @@
 #define RECORD_MAX_G 100.0
 /* Samples per cycle of the default sine: dt = 1 / (200 f), so the quarter period falls
  * on a sample and the peak is exactly 1. */
-#define SINE_SAMPLES_PER_CYCLE 200
 #define SINE_MAX_SAMPLES 100000000.0
 
 double record_units_factor(const char *u)
@@ -448,7 +447,7 @@ static int load_sine(struct record *r, const char *spec, struct source_info from
         rc = spec_number(from, spec, c1 + 1, c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1), &f);
     if (rc < 0)
         return rc;
-    dt = 1.0 / (SINE_SAMPLES_PER_CYCLE * f);
+    dt = 1.0 / (RECORD_SINE_SAMPLES_PER_CYCLE * f);
     if (c2 && (rc = spec_number(from, spec, c2 + 1, strlen(c2 + 1), &dt)) < 0)
         return rc;
     double steps = cycles / (f * dt);
@@ -465,9 +464,11 @@ static int load_sine(struct record *r, const char *spec, struct source_info from
     r->format = strdup("sine");
     if (!r->accel_m_s2 || !r->format)
         return error_run("out of memory");
-    int exact = !c2;
+    /* the default dt's samples by their index (the peak exactly 1), a given dt by fmod:
+     * a given dt equal to the default is the default */
+    int exact = !c2 || fabs(dt * RECORD_SINE_SAMPLES_PER_CYCLE * f - 1.0) <= 1e-12;
     for (size_t k = 0; k < n; k++) {
-        double phase = exact ? (double)(k % SINE_SAMPLES_PER_CYCLE) / SINE_SAMPLES_PER_CYCLE
+        double phase = exact ? (double)(k % RECORD_SINE_SAMPLES_PER_CYCLE) / RECORD_SINE_SAMPLES_PER_CYCLE
                              : fmod(f * (double)k * dt, 1.0);
         r->accel_m_s2[k] = sin(2.0 * M_PI * phase);
     }

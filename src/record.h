@@ -58,6 +58,9 @@ struct record {
  * SI sub-steps a coarse record, so only a fine dt costs time: period / dt steps); the
  * longest records (K-NET, Tohoku 2011) last about 300 s, so a record is at most one
  * hour. */
+/* sine:CYCLES:FREQ_HZ's samples a cycle when no DT_S is given (dt = 1 / (200 f)); a DT_S
+ * equal to that to 1e-12 is the same motion (record.c, record_spec.c). */
+#define RECORD_SINE_SAMPLES_PER_CYCLE 200
 #define RECORD_MIN_DT_S 1e-4
 #define RECORD_MAX_DT_S 1.0
 #define RECORD_MAX_DURATION_S 3600.0

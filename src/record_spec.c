@@ -5,6 +5,7 @@
  * file by the kernel's path resolution, the same numbers by strtod. */
 #include "record_spec.h"
 #include "error.h"
+#include "record.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -165,18 +166,26 @@ static int put_number(const char *s, size_t n, char *out, size_t size, size_t *l
     return 1;
 }
 
-/* sine:CYCLES:FREQ_HZ[:DT_S] with canonical numbers; 0 when spec is not well formed. */
+/* sine:CYCLES:FREQ_HZ[:DT_S] with canonical numbers, a DT_S equal to the default
+ * (record.h) left out; 0 when spec is not well formed. */
 static int canonical_sine(const char *spec, char *out, size_t size)
 {
-    size_t len = (size_t)snprintf(out, size, "sine"), fields = 0;
+    size_t len = (size_t)snprintf(out, size, "sine"), fields = 0, freq_end = 0;
     for (const char *p = spec + 5, *q;; p = q + 1) {
         q = strchr(p, ':');
         if (!q)
             q = p + strlen(p);
         if (++fields > 3 || !put_number(p, (size_t)(q - p), out, size, &len))
             return 0;
+        if (fields == 2)
+            freq_end = len;
         if (!*q)
             break;
+    }
+    if (fields == 3) {
+        const char *f = strchr(out + 5, ':') + 1, *dt = strrchr(out, ':') + 1;
+        if (fabs(strtod(dt, NULL) * RECORD_SINE_SAMPLES_PER_CYCLE * strtod(f, NULL) - 1.0) <= 1e-12)
+            out[freq_end] = '\0';
     }
     return fields >= 2;
 }

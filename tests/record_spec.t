@@ -48,6 +48,8 @@ same "$out//y.rec" "$out/y.rec"
 same sine:5:1.0 sine:5:1
 same sine:5.0:2e0 sine:5:2
 same sine:05:0.50:0.0050 sine:5:0.5:0.005
+same sine:5:1:0.005 sine:5:1         # the default dt, 1 / (200 f), given
+same sine:5:2:2.5e-3 sine:5:2
 same stochastic:./records/medium-soil.site:01 stochastic:records/medium-soil.site:1
 same stochastic:records/medium-soil.site stochastic:records/medium-soil.site:1
 
@@ -75,6 +77,10 @@ twice() {
 twice "records = records/x.rec, ./records/x.rec"
 twice "records = records/x.rec, records//x.rec, $here/records/x.rec"
 twice "records = sine:5:1, sine:5:1.0"
+twice "records = sine:5:1, sine:5:1:0.005"
+rq record info sine:5:1 | sed 1d >a.txt; rq record info sine:5:1:0.005 | sed 1d >b.txt
+check "sine:5:1:0.005 (the default dt given) is sine:5:1's motion (the peaks and their times)" \
+    sh -c "[ -s a.txt ] && cmp -s a.txt b.txt"
 twice "records = stochastic:records/soft-soil.site:1, stochastic:records/soft-soil.site"
 twice "states = A, C" "records = sine:5:2" "records.C = records/x.rec, records/../records/x.rec"
 
