@@ -373,7 +373,7 @@ static void test_spec(void)
         {"./records//elcentro-1940-ns.rec", "records/elcentro-1940-ns.rec"},
         {"models/../records/./elcentro-1940-ns.rec", "records/elcentro-1940-ns.rec"},
         {"sine:10:2", "sine:10:2"}, {"sine:1e3:2.50", "sine:1000:2.5"},
-        {"sine:5:2:0.00250", "sine:5:2:0.0025"}, {"sine:5:0.1234567890123", "sine:5:0.1234567890123"},
+        {"sine:5:2:0.00250", "sine:5:2"}, {"sine:5:2:0.0020", "sine:5:2:0.002"}, {"sine:5:0.1234567890123", "sine:5:0.1234567890123"},
         {"stochastic:./records/soft-soil.site", "stochastic:records/soft-soil.site:1"},
         {"stochastic:records/soft-soil.site:007", "stochastic:records/soft-soil.site:7"},
         {"/nowhere//a/./b.rec", "/nowhere/a/b.rec"}, {"/nowhere/a/../b.rec", "/nowhere/a/../b.rec"},
