@@ -87,17 +87,24 @@ int cmd_solve(int argc, char **argv)
     }
     if ((rc = cli_finish(&c, opt, 0, argc, "job")) != RQ_OK)
         return rc;
-    /* The operands: an optional job file first, then key=value words. */
+    /* The operands: key=value words and at most one job file, anywhere among them (the
+     * file moved first: c.args is ours to reorder). */
     char **words = c.args;
     int nwords = c.nargs;
-    if (nwords > 0 && !strchr(words[0], '=')) {
-        job_path = words[0];
+    for (int i = 0; i < nwords; i++) {
+        if (strchr(words[i], '='))
+            continue;
+        if (job_path)
+            return cli_error(&c, "expected key=value or one job file, got '%s' after '%s'", words[i],
+                             job_path);
+        job_path = words[i];
+        memmove(words + 1, words, sizeof *words * (size_t)i);
+        words[0] = (char *)job_path;
+    }
+    if (job_path) {
         words++;
         nwords--;
     }
-    for (int i = 0; i < nwords; i++)
-        if (!strchr(words[i], '='))
-            return cli_error(&c, "expected key=value, got '%s'", words[i]);
     if (!job_path && nwords == 0)
         return cli_error(&c, "no job given");
     struct job job;

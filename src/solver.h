@@ -26,6 +26,10 @@ int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *na
 /* The 'sampling' key's choices: knots (the default: the samples within a CVODE step
  * interpolated between exact observations, sample_knots.h) | exact (every sample observed) */
 extern const char *const solver_sampling_names[2];
+/* The job's 'sampling' into *out (left as it is when not given); bad input at its line
+ * with integrator zhai, whose samples fall on its own steps (the key would change the
+ * job's ID and nothing else). */
+int solver_keys_sampling(struct kvfile *kv, const char *integrator, const char **out);
 /* The job's choices of the wheel-rail pair (contact.h's contact_pair_choice): the
  * profiles' files (cone, or a file found as the model of params file params_path will
  * look for it: profile.h's profile_path), and tread, relative_roll and valley_law

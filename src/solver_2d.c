@@ -417,7 +417,7 @@ static int read_keys(struct job *job, struct keys2d *k)
         (rc = solver_keys_choice(kv, "bump_stop", model2d_stop_names, 3, &k->opt.bump_stop)) < 0 ||
         (rc = solver_keys_switch(kv, "friction", &k->opt.friction)) < 0 ||
         (rc = solver_keys_switch(kv, "dampers", &k->opt.dampers)) < 0 ||
-        (rc = solver_keys_choice(kv, "sampling", solver_sampling_names, 2, &k->sampling)) < 0)
+        (rc = solver_keys_sampling(kv, k->integrator, &k->sampling)) < 0)
         return rc;
     if (!job->record)
         return error_input(kv->path, 0, "model 2d needs a record (a manifest or sine:CYCLES:FREQ_HZ)");

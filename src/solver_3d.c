@@ -362,7 +362,7 @@ static int read_keys(struct job *job, struct keys3d *k)
         (rc = solver_keys_choice(kv, "track", model3d_track_names, 3, &k->opt.track)) < 0 ||
         (rc = solver_keys_pair(kv, k->params, &k->opt.pair)) < 0 ||
         (rc = solver_keys_choice(kv, "bump_stop", model3d_stop_names, 3, &k->opt.bump_stop)) < 0 ||
-        (rc = solver_keys_choice(kv, "sampling", solver_sampling_names, 2, &k->sampling)) < 0)
+        (rc = solver_keys_sampling(kv, k->integrator, &k->sampling)) < 0)
         return rc;
     if (k->opt.pair.wheel && !strcmp(k->opt.pair.wheel, "cone"))
         return error_input(kv->path, kvfile_find(kv, "wheel_profile")->line,

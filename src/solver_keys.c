@@ -50,6 +50,15 @@ int solver_keys_positive(struct kvfile *kv, const char *key, double *out)
 
 const char *const solver_sampling_names[2] = {"knots", "exact"};
 
+int solver_keys_sampling(struct kvfile *kv, const char *integrator, const char **out)
+{
+    int rc = solver_keys_choice(kv, "sampling", solver_sampling_names, 2, out);
+    if (rc == RQ_OK && kvfile_find(kv, "sampling") && !strcmp(integrator, "zhai"))
+        return error_input(kv->path, kvfile_find(kv, "sampling")->line, "sampling applies to CVODE's "
+                           "steps: Zhai's method samples at its own (leave the key out)");
+    return rc;
+}
+
 int solver_keys_choice(struct kvfile *kv, const char *key, const char *const *names, int n, const char **out)
 {
     int index;

@@ -192,6 +192,14 @@ check "a queued job with a bad key word: exit 2 at the command line" \
 rq solve "$qj" pga_g=0.02 >o 2>e
 check "... with a valid one: another job, run (its own ID in the row)" \
     sh -c "[ $? -eq 0 ] && ! grep -q \"^$(basename "$qj" .job),\" o && grep -q ',0.02,' o"
+rq solve pga_g=0.02 "$qj" >o2 2>e
+check "... the word before the job file: the same job" \
+    sh -c "[ $? -eq 0 ] && [ \"\$(tail -1 o | cut -d, -f1)\" = \"\$(tail -1 o2 | cut -d, -f1)\" ]"
+rq solve "$qj" "$qj" >o 2>e
+check "two job files: exit 2, saying so" sh -c "[ $? -eq 2 ] && grep -q 'one job file' e"
+rq solve model=2d record=sine:5:2 pga_g=0.01 integrator=zhai sampling=exact >o 2>e
+check "sampling with integrator=zhai (whose samples are its steps): exit 2" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^command line: error: sampling applies to CVODE\" e"
 mkdir -p elsewhere   # where own.params is another file
 sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15031/' own.params >elsewhere/own.params
 (cd elsewhere && "$RQ_BIN" solve "../$qj" >../o 2>../e)
