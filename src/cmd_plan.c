@@ -512,12 +512,18 @@ int cmd_plan(int argc, char **argv)
         return rc;
     struct plan p;
     memset(&p, 0, sizeof p);
-    char path[PROJECT_PATH_MAX];
+    char path[PROJECT_PATH_MAX], before[PROJECT_PATH_MAX], after[PROJECT_PATH_MAX];
+    int moved = getcwd(before, sizeof before) != NULL;
     rc = project_enter_campaign(c.args[0], path, sizeof path);
+    moved = moved && rc == RQ_OK && getcwd(after, sizeof after) && strcmp(before, after) != 0;
     if (rc == RQ_OK)
         textfile_hold_writes();   /* what the campaign derives stays in memory until checked */
     if (rc == RQ_OK)
         rc = plan_run(&p, path, dry_run, prune);
+    /* plan works in the campaign's project: the FILE:LINE of its messages is there */
+    if (rc == RQ_ERR_INPUT && moved)
+        fprintf(stderr, "railquake: note: the file names above are relative to the project directory %s\n",
+                after);
     textfile_release_held();
     if (p.have_stage)       /* a failed plan queues nothing of its grid */
         stage_clean(&p);

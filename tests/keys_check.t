@@ -205,6 +205,14 @@ sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15031/' own.params >elsewher
 (cd elsewhere && "$RQ_BIN" solve "../$qj" >../o 2>../e)
 check "... run from another directory: exit 2 naming its project's directory" \
     sh -c "[ $? -eq 2 ] && grep -q \"run it from its project's directory $(pwd -P)\" e"
+# plan from another directory works in the campaign's project: its messages say so
+printf 'model = 2d\nrecords = sine:5:x\npga_g = 0.01\n' >jobs/far.campaign
+mkdir -p far
+(cd far && "$RQ_BIN" plan ../jobs/far.campaign >/dev/null 2>../e)
+check "plan from another directory: exit 2, the line relative to the project, which is named" \
+    sh -c "[ $? -eq 2 ] && grep -q '^jobs/far.campaign:2:' e && grep -q \"relative to the project directory $(pwd -P)\$\" e"
+"$RQ_BIN" plan jobs/far.campaign >/dev/null 2>e
+check "... from the project itself: no such note" sh -c "! grep -q 'relative to the project' e"
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
