@@ -4,13 +4,12 @@
 #include "error.h"
 #include "job.h"
 #include "peaks.h"
+#include "project.h"
 #include "solver.h"
 #include "textfile.h"
 
-#include <limits.h>
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -42,30 +41,13 @@ static const struct cli_option solve_options[] = {
     {"out", OPT_OUT, "FILE"}, {"history", OPT_HISTORY, "FILE"},
     {"reproducible", OPT_REPRODUCIBLE, NULL}, {0}};
 
-/* A job file named ID.job (as the queue names them) whose inputs now give another ID.
- * Its paths are relative to the project it was planned in: a queue's job file run from
- * elsewhere finds other files or none, so the message names that project. */
+/* A job file named ID.job (as the queue names them) whose inputs now give another ID. */
 static int check_planned_id(const char *path, const char *id)
 {
     const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
     size_t n = strlen(base);
     if (n != 20 || strcmp(base + 16, ".job") || !job_id_valid(base, 16) || !strncmp(base, id, 16))
         return RQ_OK;
-    char project[PATH_MAX] = "", here[PATH_MAX];
-    char *real = realpath(path, NULL);
-    const char *queue = real ? strstr(real, "/queue/") : NULL, *jobs = NULL;
-    for (const char *at = real; queue && (at = strstr(at, "/jobs/")) && at < queue; at++)
-        jobs = at;
-    int elsewhere = jobs && (size_t)(jobs - real) < sizeof project && getcwd(here, sizeof here);
-    if (elsewhere) {
-        snprintf(project, sizeof project, "%.*s", (int)(jobs - real), real);
-        elsewhere = strcmp(project, here) != 0;
-    }
-    free(real);
-    if (elsewhere)
-        return error_input(path, 0, "its inputs give job %s, not the one it was planned as: run it from "
-                           "its project's directory %s (its records and params are relative to it), or "
-                           "plan the campaign again if they changed", id, project);
     return error_input(path, 0, "its inputs changed since it was planned (its params file, record "
                        "manifest or the solver version now make it job %s): plan the campaign "
                        "again, which queues that job and reports this one stale", id);
@@ -107,6 +89,22 @@ int cmd_solve(int argc, char **argv)
     }
     if (!job_path && nwords == 0)
         return cli_error(&c, "no job given");
+    /* a queue's job file reads its records and params from its campaign's project, as the
+     * runner runs it (project.h): the output files named from here first */
+    char out_abs[PROJECT_PATH_MAX], history_abs[PROJECT_PATH_MAX], job_in_project[PROJECT_PATH_MAX];
+    char here[PROJECT_PATH_MAX], there[PROJECT_PATH_MAX];
+    if (job_path) {
+        if ((out_path && (rc = project_absolute(out_path, out_abs, sizeof out_abs)) < 0) ||
+            (history && (rc = project_absolute(history, history_abs, sizeof history_abs)) < 0) ||
+            !getcwd(here, sizeof here) ||
+            (rc = project_enter_job(job_path, job_in_project, sizeof job_in_project)) < 0)
+            return rc < 0 ? rc : error_run("cannot read the current directory");
+        job_path = job_in_project;
+        if (getcwd(there, sizeof there) && strcmp(here, there) != 0) {   /* moved: named from here */
+            out_path = out_path ? out_abs : NULL;
+            history = history ? history_abs : NULL;
+        }
+    }
     struct job job;
     rc = job_load(&job, job_path, nwords, words);
     if (rc < 0)

@@ -110,6 +110,35 @@ int project_enter_queue(const char *target, char *out, size_t size)
     return enter(project, abs, out, size);
 }
 
+/* s cut at its last '/' (s keeps the head); the tail's start, or NULL without a '/'. */
+static const char *cut_last(char *s)
+{
+    char *slash = strrchr(s, '/');
+    if (!slash)
+        return NULL;
+    *slash = '\0';
+    return slash + 1;
+}
+
+int project_enter_job(const char *path, char *out, size_t size)
+{
+    char abs[PATH_MAX], campaign[PATH_MAX], jobs[PATH_MAX], project[PATH_MAX];
+    if (!realpath(path, abs))
+        return copy_out(out, size, path);       /* opened as given: job_load says why not */
+    /* abs = .../jobs/NAME/queue/STATE/ID.job: the campaign's directory jobs/NAME */
+    snprintf(campaign, sizeof campaign, "%s", abs);
+    const char *queue = NULL;
+    if (cut_last(campaign) && cut_last(campaign))   /* ID.job, then STATE */
+        queue = cut_last(campaign);                 /* campaign is then .../jobs/NAME */
+    if (!queue || strcmp(queue, "queue") != 0)
+        return copy_out(out, size, path);
+    snprintf(jobs, sizeof jobs, "%s", campaign);
+    if (!cut_last(jobs) || (!above_jobs(jobs, project, sizeof project) &&
+                            !recorded(campaign, project, sizeof project)))
+        return copy_out(out, size, path);
+    return enter(project, abs, out, size);
+}
+
 int project_record(const char *queue_dir)
 {
     char cwd[PATH_MAX], have[PATH_MAX], path[PATH_MAX + 16], line[PATH_MAX + 2];

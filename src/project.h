@@ -9,7 +9,8 @@
  * it from the queue named on their command line — the directory above the queue's
  * jobs/ (so a project copied elsewhere keeps working), else the recorded one — and
  * change to it, so `railquake run /abs/proj/jobs/demo` from any directory runs, and
- * finds done, exactly the jobs and results it would from /abs/proj. */
+ * finds done, exactly the jobs and results it would from /abs/proj; `solve` of a queue's
+ * job file changes to it the same way. */
 #ifndef RQ_PROJECT_H
 #define RQ_PROJECT_H
 
@@ -24,6 +25,11 @@ int project_enter_campaign(const char *path, char *out, size_t size);
  * directory); *out is the target to open from there. A target that is no queue (a
  * results directory for reduce) leaves the directory as it is. */
 int project_enter_queue(const char *target, char *out, size_t size);
+/* Change to the project of a queue's job file (P/jobs/NAME/queue/STATE/ID.job, as
+ * project_enter_queue finds it), so that `solve` reads its records and params as the
+ * runner does from any directory; *out is the file's path from there. Any other file
+ * leaves the directory as it is (*out = path). */
+int project_enter_job(const char *path, char *out, size_t size);
 /* Record the current directory as the project of queue_dir (queue_dir/project),
  * unless it already says so. */
 int project_record(const char *queue_dir);

@@ -200,11 +200,14 @@ check "two job files: exit 2, saying so" sh -c "[ $? -eq 2 ] && grep -q 'one job
 rq solve model=2d record=sine:5:2 pga_g=0.01 integrator=zhai sampling=exact >o 2>e
 check "sampling with integrator=zhai (whose samples are its steps): exit 2" \
     sh -c "[ $? -eq 2 ] && grep -q \"^command line: error: sampling applies to CVODE\" e"
-mkdir -p elsewhere   # where own.params is another file
+mkdir -p elsewhere   # where own.params is another file: the project's is read
 sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15031/' own.params >elsewhere/own.params
-(cd elsewhere && "$RQ_BIN" solve "../$qj" >../o 2>../e)
-check "... run from another directory: exit 2 naming its project's directory" \
-    sh -c "[ $? -eq 2 ] && grep -q \"run it from its project's directory $(pwd -P)\" e"
+(cd elsewhere && "$RQ_BIN" solve --reproducible "../$qj" --out row.csv >../o 2>../e)
+check "... run from another directory: its project's files, its own ID, --out from here" \
+    sh -c "[ $? -eq 0 ] && grep -q \"^$(basename "$qj" .job),\" elsewhere/row.csv"
+(cd elsewhere && "$RQ_BIN" solve "../$qj" sampling=fast >../o 2>../e)
+check "... and from there with a bad key word: the command line's" \
+    sh -c "[ $? -eq 2 ] && grep -q \"^command line: error: sampling 'fast'\" e"
 # plan from another directory works in the campaign's project: its messages say so
 printf 'model = 2d\nrecords = sine:5:x\npga_g = 0.01\n' >jobs/far.campaign
 mkdir -p far
