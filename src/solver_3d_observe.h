@@ -9,7 +9,7 @@
  * 3.8e-3 from rtol 1e-9 / atol 1e-11), at 200-400 km/h the same (the 2 m mean within 1e-6:
  * the steps, 0.3-0.5 ms, hold less than two samples); make table6's cells within 7.2e-5;
  * CPU at rest about half (El Centro 0.1 g, 30 s, lumped: 0.82 against 1.67 s), at
- * 100 km/h -10 to -25 %. Without sample_knots.h's tolerance check a crown-to-shoulder
+ * 100 km/h -9 to -13 % (two 10 s jobs). Without sample_knots.h's tolerance check a crown-to-shoulder
  * passage at 100 km/h left max Q/P 8.3e-3 low. */
 #ifndef RQ_SOLVER_3D_OBSERVE_H
 #define RQ_SOLVER_3D_OBSERVE_H
