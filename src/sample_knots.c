@@ -60,7 +60,8 @@ void sample_knots_push(struct sample_knots *k, double t, const double *v, uint64
     if (k->count == SAMPLE_KNOTS) {
         memmove(k->t, k->t + 1, sizeof k->t[0] * (SAMPLE_KNOTS - 1));
         memmove(k->regime, k->regime + 1, sizeof k->regime[0] * (SAMPLE_KNOTS - 1));
-        memmove(k->v, k->v + 1, sizeof k->v[0] * (SAMPLE_KNOTS - 1));
+        for (int i = 0; i + 1 < SAMPLE_KNOTS; i++)   /* the values held, not the whole rows */
+            memcpy(k->v[i], k->v[i + 1], sizeof(double) * (size_t)k->n_values);
         k->count--;
     }
     k->t[k->count] = t;
