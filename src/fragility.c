@@ -191,6 +191,50 @@ double fragility_im_at(const struct fragility_fit *f, double p)
     return f->theta * exp(f->beta * fragility_norm_quantile(p));
 }
 
+enum fragility_limit_kind fragility_limits(const struct fragility_point *pts, size_t n,
+                                           const struct fragility_fit *f, double p, double *theta,
+                                           double *beta, double *im)
+{
+    *theta = *beta = *im = NAN;
+    if (f->status == FRAGILITY_OK) {
+        *theta = f->theta;
+        *beta = f->beta;
+        *im = fragility_im_at(f, p);
+        return FRAGILITY_FITTED;
+    }
+    if (f->status == FRAGILITY_SEPARATED) {
+        *theta = *im = f->theta;
+        *beta = 0.0;
+        return FRAGILITY_STEP;
+    }
+    double sw = 0, sz = 0, tmin = INFINITY, tmax = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        if (!(pts[i].n > 0) || !(pts[i].im > 0))
+            continue;
+        sw += pts[i].n;
+        sz += pts[i].z;
+        tmin = fmin(tmin, log(pts[i].im));
+        tmax = fmax(tmax, log(pts[i].im));
+    }
+    if (!(sw > 0))
+        return FRAGILITY_UNKNOWN;
+    if (sz <= 0) {
+        *theta = *im = INFINITY;
+        return FRAGILITY_NONE;
+    }
+    if (sz >= sw) {
+        *theta = *im = 0.0;
+        return FRAGILITY_ALL;
+    }
+    if (!(tmax > tmin))
+        return FRAGILITY_UNKNOWN;
+    double share = sz / sw;
+    *beta = INFINITY;
+    *theta = share < 0.5 ? INFINITY : share > 0.5 ? 0.0 : NAN;
+    *im = p < share ? 0.0 : p > share ? INFINITY : NAN;
+    return FRAGILITY_FLAT;
+}
+
 void fragility_beta_band(double beta, double se_beta, double *lo, double *hi)
 {
     double w = 1.96 * se_beta / beta;

@@ -59,4 +59,24 @@ double fragility_loglik(const struct fragility_point *pts, size_t n, double thet
 /* The IM at which (1) gives probability p: theta exp(beta Phi^-1(p)); NaN without a fit. */
 double fragility_im_at(const struct fragility_fit *f, double p);
 
+/* What points without a maximum of ln L say of theta, beta and the IM at p, as the limit
+ * the likelihood climbs toward (so a bootstrap band can count every resample: dropping
+ * those without a fit keeps only the resamples that hold a motion reaching the limit,
+ * and drew a band that excluded everything above the levels run):
+ *   FITTED      the maximum: theta, beta, theta exp(beta Phi^-1(p));
+ *   SEPARATED   beta -> 0: a step at the switch, theta = IM = f->theta, beta = 0;
+ *   NONE        no trial reached: theta = IM = +inf (above every level run), beta NaN;
+ *   ALL         every trial reached: theta = IM = 0 (below every level run), beta NaN;
+ *   FLAT        the same share s everywhere (beta -> inf): IM 0 if p < s, +inf if p > s;
+ *               theta +inf if s < 1/2, 0 if s > 1/2; beta +inf;
+ *   UNKNOWN     one IM level with mixed outcomes: every value NaN.
+ * f: fragility_fit_mle's result for the same points. */
+enum fragility_limit_kind {
+    FRAGILITY_FITTED, FRAGILITY_STEP, FRAGILITY_NONE, FRAGILITY_ALL, FRAGILITY_FLAT,
+    FRAGILITY_UNKNOWN, FRAGILITY_LIMIT_KINDS
+};
+enum fragility_limit_kind fragility_limits(const struct fragility_point *pts, size_t n,
+                                           const struct fragility_fit *f, double p, double *theta,
+                                           double *beta, double *im);
+
 #endif

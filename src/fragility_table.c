@@ -177,65 +177,89 @@ static size_t stripe_points(const struct group *g, const size_t *mult, struct fr
     return g->ns;
 }
 
-static size_t bernoulli_points(const struct group *g, enum fragility_im im, struct fragility_point *pts)
+/* Each motion's trials at the stripes in the IM's units, weighted by its multiplicity
+ * (NULL: 1 each; a motion drawn 0 times adds none). */
+static size_t bernoulli_points(const struct group *g, enum fragility_im im, const size_t *mult,
+                               struct fragility_point *pts)
 {
     size_t k = 0;
     for (size_t r = 0; r < g->nm; r++) {
-        double f = g->m[r].per_gal[im];
-        if (!(f > 0))
+        double f = g->m[r].per_gal[im], w = mult ? (double)mult[r] : 1.0;
+        if (!(f > 0) || !(w > 0))
             continue;
         for (size_t j = 0; j < g->ns; j++) {
             signed char o = g->out[r * g->ns + j];
             if (o < 0)
                 continue;
             pts[k].im = g->stripe[j] * f;
-            pts[k].n = 1;
-            pts[k].z = o;
+            pts[k].n = w;
+            pts[k].z = w * o;
             k++;
         }
     }
     return k;
 }
 
+/* The fit's points of one IM (mult as above). */
+static size_t im_points(const struct group *g, enum fragility_im im, const size_t *mult,
+                        struct fragility_point *pts)
+{
+    return im == FRAGILITY_PGA ? stripe_points(g, mult, pts) : bernoulli_points(g, im, mult, pts);
+}
+
+/* The q-th percentile of v[0..n) (sorted here), linear between ranks; an infinite end
+ * of the pair is the value wherever the rank lies past the finite one. */
 static double percentile(double *v, size_t n, double q)
 {
     if (n == 0)
         return NAN;
     qsort(v, n, sizeof *v, dbl_cmp);
-    double pos = q * (double)(n - 1);
+    double pos = q * (double)(n - 1), f;
     size_t i = (size_t)pos;
-    return i + 1 < n ? v[i] + (pos - (double)i) * (v[i + 1] - v[i]) : v[n - 1];
+    if (i + 1 >= n)
+        return v[n - 1];
+    f = pos - (double)i;
+    if (isinf(v[i]) || isinf(v[i + 1]))
+        return f > 0 ? v[i + 1] : v[i];
+    return v[i] + f * (v[i + 1] - v[i]);
 }
 
-/* Bootstrap over motions: the 95 % percentile band of theta, beta and the IM at p. */
+/* Bootstrap over motions (in every IM: a motion's outcomes at the levels are one draw, not
+ * independent trials): the 95 % percentile band of theta, beta and the IM at p over
+ * every resample, each at what its stripes say (fragility_limits): a resample in which
+ * no motion reaches puts theta and the IM above every level run, so a band that such
+ * resamples reach has an open end (infinite; empty in fragility.csv). Resamples that say
+ * nothing of a value (beta where none or all reached) are left out of its band. */
 static void bootstrap(struct group *g, const struct fragility_options *o, struct fragility_row *row)
 {
     struct rng rng;
     rng_seed(&rng, o->seed);
     double *th = g->boot, *be = g->boot + o->bootstrap, *xp = g->boot + 2 * o->bootstrap;
-    size_t ok = 0;
+    size_t nth = 0, nbe = 0, nxp = 0;
+    memset(row->boot_kind, 0, sizeof row->boot_kind);
     for (int b = 0; b < o->bootstrap; b++) {
         memset(g->draw, 0, g->nm * sizeof *g->draw);
         for (size_t k = 0; k < g->nm; k++)
             g->draw[(size_t)(rng_uniform(&rng) * (double)g->nm)]++;
-        size_t n = stripe_points(g, g->draw, g->pts);
+        size_t n = im_points(g, row->im, g->draw, g->pts);
         struct fragility_fit f;
+        double t, bb, x;
         fragility_fit_mle(g->pts, n, &f);
-        if (f.status != FRAGILITY_OK)
-            continue;
-        th[ok] = f.theta;
-        be[ok] = f.beta;
-        xp[ok] = fragility_im_at(&f, o->probability);
-        ok++;
+        row->boot_kind[fragility_limits(g->pts, n, &f, o->probability, &t, &bb, &x)]++;
+        if (!isnan(t))
+            th[nth++] = t;
+        if (!isnan(bb))
+            be[nbe++] = bb;
+        if (!isnan(x))
+            xp[nxp++] = x;
     }
     row->boot_total = o->bootstrap;
-    row->boot_ok = (int)ok;
-    row->theta_lo = percentile(th, ok, 0.025);
-    row->theta_hi = percentile(th, ok, 0.975);
-    row->beta_lo = percentile(be, ok, 0.025);
-    row->beta_hi = percentile(be, ok, 0.975);
-    row->im_at_p_lo = percentile(xp, ok, 0.025);
-    row->im_at_p_hi = percentile(xp, ok, 0.975);
+    row->theta_lo = percentile(th, nth, 0.025);
+    row->theta_hi = percentile(th, nth, 0.975);
+    row->beta_lo = percentile(be, nbe, 0.025);
+    row->beta_hi = percentile(be, nbe, 0.975);
+    row->im_at_p_lo = percentile(xp, nxp, 0.025);
+    row->im_at_p_hi = percentile(xp, nxp, 0.975);
 }
 
 /* The asymptotic band: +-1.96 SE of ln theta and of ln beta (fragility_beta_band). */
@@ -316,8 +340,7 @@ static int fit_limit(struct fragility_table *t, struct group *g, enum threshold_
         row.min_over_motions = min_im[im];
         row.theta_lo = row.theta_hi = row.beta_lo = row.beta_hi = NAN;
         row.im_at_p_lo = row.im_at_p_hi = NAN;
-        size_t n = im == FRAGILITY_PGA ? stripe_points(g, NULL, g->pts)
-                                       : bernoulli_points(g, (enum fragility_im)im, g->pts);
+        size_t n = im_points(g, (enum fragility_im)im, NULL, g->pts);
         size_t used = 0;
         for (size_t k = 0; k < n; k++)
             if (g->pts[k].n > 0)
@@ -333,11 +356,11 @@ static int fit_limit(struct fragility_table *t, struct group *g, enum threshold_
                 return error_run("out of memory building the fragility table");
             for (size_t k = 0; k < n; k++)
                 row.stripe[k] = (struct fragility_stripe){g->pts[k].im, g->pts[k].n, g->pts[k].z};
-            if (row.fit.status == FRAGILITY_OK && t->opt.bootstrap > 0)
-                bootstrap(g, &t->opt, &row);
-        } else {
-            fisher_band(&t->opt, &row);
         }
+        if (row.fit.status == FRAGILITY_OK && t->opt.bootstrap > 0)
+            bootstrap(g, &t->opt, &row);
+        else if (im != FRAGILITY_PGA)
+            fisher_band(&t->opt, &row);
         int rc = push(t, &row);
         if (rc < 0) {
             free(row.stripe);
@@ -453,6 +476,20 @@ void fragility_table_release(struct fragility_table *t)
     memset(t, 0, sizeof *t);
 }
 
+void fragility_band_text(const struct fragility_row *r, char *buf, size_t size)
+{
+    static const char *const kind[FRAGILITY_LIMIT_KINDS] = {
+        "fitted", "separated", "none reaching", "all reaching", "a flat share", "one level"};
+    int len = snprintf(buf, size, "bootstrap %d", r->boot_total);
+    if (r->boot_kind[FRAGILITY_FITTED] == r->boot_total)
+        return;
+    for (int k = 0, first = 1; k < FRAGILITY_LIMIT_KINDS && len >= 0 && (size_t)len < size; k++)
+        if (r->boot_kind[k]) {
+            len += snprintf(buf + len, size - (size_t)len, "%s%d %s", first ? ": " : ", ", r->boot_kind[k], kind[k]);
+            first = 0;
+        }
+}
+
 static const char *status_name(enum fragility_status st)
 {
     return st == FRAGILITY_OK ? "fitted" : st == FRAGILITY_SEPARATED ? "separated" : "no fit";
@@ -471,9 +508,9 @@ void fragility_table_write_csv(const struct fragility_table *t, FILE *fp)
     csv_end_row(fp);
     for (size_t i = 0; i < t->count; i++) {
         const struct fragility_row *r = &t->rows[i];
-        char band[64] = "";
-        if (r->im == FRAGILITY_PGA && r->boot_total)
-            snprintf(band, sizeof band, "bootstrap %d/%d", r->boot_ok, r->boot_total);
+        char band[192] = "";
+        if (r->boot_total)
+            fragility_band_text(r, band, sizeof band);
         else if (r->im != FRAGILITY_PGA && r->fit.status == FRAGILITY_OK)
             snprintf(band, sizeof band, "asymptotic");
         csv_put_text(fp, r->model, 1);
@@ -492,7 +529,7 @@ void fragility_table_write_csv(const struct fragility_table *t, FILE *fp)
                             r->theta_lo, r->theta_hi, r->beta_lo, r->beta_hi, t->opt.probability,
                             r->im_at_p, r->im_at_p_lo, r->im_at_p_hi};
         for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
-            csv_put_number(fp, v[k], 8, 0);
+            csv_put_number(fp, isinf(v[k]) ? NAN : v[k], 8, 0);   /* an open end: empty */
         csv_put_text(fp, band, 0);
         csv_put_number(fp, r->min_over_motions, 8, 0);
         csv_put_text(fp, r->options, 0);

@@ -19,10 +19,15 @@
  * the PGA: IM = level x IM/PGA of the motion), so each (motion, stripe) is one
  * Bernoulli trial of the same fit.
  * Band: a bootstrap over motions (resampled with replacement, 'bootstrap' times, rng.h
- * seeded with 'seed', so the same campaign gives the same band) refits the PGA
- * stripes; the band is the 2.5 and 97.5 percentiles of theta, beta and the PGA at
- * 'probability'. In PGV and SI the band is the asymptotic one (+-1.96 standard errors
- * of ln theta and beta, delta method for the IM at the probability).
+ * seeded with 'seed', so the same campaign gives the same band) refits the stripes (in
+ * PGV and SI each drawn motion's trials, so its outcomes at the levels stay one draw);
+ * the band is the 2.5 and 97.5 percentiles of theta, beta and the IM at 'probability'
+ * over every resample, one without a fit at what its stripes say (fragility.h,
+ * fragility_limits: above every level when none of its motions reach, so a band those
+ * reach is open there: infinite, an empty cell). With no resamples ('bootstrap' 0) PGV
+ * and SI take the asymptotic band (+-1.96 standard errors of ln theta and beta, delta
+ * method for the IM at the probability), which counts each (motion, stripe) as an
+ * independent trial; PGA takes none.
  * Beside the fit: the minimum over the motions of the interpolated first crossing,
  * the value the paper's method gives. */
 #ifndef RQ_FRAGILITY_TABLE_H
@@ -64,7 +69,8 @@ struct fragility_row {
     struct fragility_fit fit;       /* theta in the IM's unit */
     double theta_lo, theta_hi, beta_lo, beta_hi;
     double im_at_p, im_at_p_lo, im_at_p_hi;
-    int boot_total, boot_ok;        /* PGA: resamples drawn and fitted */
+    int boot_total;                 /* PGA: resamples drawn */
+    int boot_kind[FRAGILITY_LIMIT_KINDS];   /* of them, what each said (fragility_limits) */
     double min_over_motions;        /* lowest first crossing (IM unit); NaN if none */
     size_t reached;                 /* motions that reach the limit */
     struct fragility_stripe *stripe;/* PGA rows: the stripe counts (owned) */
@@ -79,6 +85,9 @@ struct fragility_table {
 void fragility_options_default(struct fragility_options *o);
 int fragility_table_compute(struct fragility_table *t, const struct reduce_set *s,
                             const struct threshold_limits *lim, const struct fragility_options *o);
+/* The band column of a PGA row: "bootstrap N", then, when not every resample was fitted,
+ * how many said what: "bootstrap 1000: 690 fitted, 310 none reaching". */
+void fragility_band_text(const struct fragility_row *r, char *buf, size_t size);
 void fragility_table_write_csv(const struct fragility_table *t, FILE *fp);
 void fragility_table_release(struct fragility_table *t);
 

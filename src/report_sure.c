@@ -158,15 +158,27 @@ static void section_bases(FILE *fp, const struct report_sure_input *in)
 
 /* ---- how sure ---------------------------------------------------------------------------- */
 
-static void band_cell(FILE *fp, const char *fmt, double v, double lo, double hi)
+/* One end of a band: an IM's end at 0 or infinity lies beyond the levels run (resamples
+ * in which all or none of the motions reach, fragility_table.h). */
+static void band_end(FILE *fp, const char *fmt, double v, int is_im)
+{
+    if (is_im && v == 0)
+        fputs("below the levels run", fp);
+    else if (isinf(v))
+        fputs(is_im ? "above the levels run" : "unbounded", fp);
+    else
+        report_put_number(fp, fmt, v);
+}
+
+static void band_cell(FILE *fp, const char *fmt, double v, double lo, double hi, int is_im)
 {
     fputs("<td>", fp);
     report_put_number(fp, fmt, v);
     if (!isnan(lo) && !isnan(hi)) {
         fputs(" <small>[", fp);
-        report_put_number(fp, fmt, lo);
+        band_end(fp, fmt, lo, is_im);
         fputs(", ", fp);
-        report_put_number(fp, fmt, hi);
+        band_end(fp, fmt, hi, is_im);
         fputs("]</small>", fp);
     }
     fputs("</td>", fp);
@@ -180,13 +192,13 @@ static void fit_row(FILE *fp, const struct fragility_row *r, const char *first_c
             r->reached, r->motions, r->stripes, status[r->fit.status]);
     char fmt[16];
     snprintf(fmt, sizeof fmt, "%%.%df %s", r->im == FRAGILITY_PGA ? 1 : 2, unit[r->im]);
-    band_cell(fp, fmt, r->fit.theta, r->theta_lo, r->theta_hi);
-    band_cell(fp, "%.3f", r->fit.beta, r->beta_lo, r->beta_hi);
-    band_cell(fp, fmt, r->im_at_p, r->im_at_p_lo, r->im_at_p_hi);
+    band_cell(fp, fmt, r->fit.theta, r->theta_lo, r->theta_hi, 1);
+    band_cell(fp, "%.3f", r->fit.beta, r->beta_lo, r->beta_hi, 0);
+    band_cell(fp, fmt, r->im_at_p, r->im_at_p_lo, r->im_at_p_hi, 1);
     fputs("<td>", fp);
     report_put_number(fp, fmt, r->min_over_motions);
     fprintf(fp, "</td><td>%s</td></tr>\n",
-            r->im == FRAGILITY_PGA ? (r->boot_total ? "bootstrap" : "none") : "asymptotic");
+            r->boot_total ? "bootstrap" : r->im == FRAGILITY_PGA || r->fit.status != FRAGILITY_OK ? "none" : "asymptotic");
 }
 
 static void fits_table(FILE *fp, const struct fragility_table *f, size_t first, size_t last,
@@ -255,9 +267,19 @@ static void group_sentence(FILE *fp, const struct fragility_row *r, double p)
     }
     fprintf(fp, "Read as a fragility, the PGA at which %g %% of motions reach %s %g is "
                 "<b>%.1f gal</b>", 100 * p, threshold_index_name(r->index), r->limit, r->im_at_p);
-    if (!isnan(r->im_at_p_lo))
-        fprintf(fp, " (95 %% band %.1f \xe2\x80\x93 %.1f gal over %d resamples of the motions)",
-                r->im_at_p_lo, r->im_at_p_hi, r->boot_ok);
+    if (!isnan(r->im_at_p_lo)) {
+        fputs(" (95 % band ", fp);
+        band_end(fp, "%.1f gal", r->im_at_p_lo, 1);
+        fputs(" \xe2\x80\x93 ", fp);
+        band_end(fp, "%.1f gal", r->im_at_p_hi, 1);
+        fprintf(fp, " over %d resamples of the motions", r->boot_total);
+        int none = r->boot_kind[FRAGILITY_NONE], all = r->boot_kind[FRAGILITY_ALL];
+        if (none)
+            fprintf(fp, ", %d of them with no motion reaching at the levels run", none);
+        if (all)
+            fprintf(fp, "%s %d with every motion reaching at the lowest", none ? " and" : ", of them", all);
+        fputc(')', fp);
+    }
     fprintf(fp, "; the minimum over the %zu motions is %.1f gal; the median is %.1f gal, "
                 "&beta; = %.2f.</p>\n", r->motions, r->min_over_motions, r->fit.theta, r->fit.beta);
     if (r->motions < 20)
@@ -277,8 +299,8 @@ static void section_sure(FILE *fp, const struct report_sure_input *in)
           "first crossing lies at or below it, fitted by maximum likelihood to the binomial "
           "counts with a lognormal P = &Phi;(ln(PGA/&theta;)/&beta;) (Baker 2015, Earthquake "
           "Spectra 31(1)); in PGV and Housner SI each motion is one trial at each level. The "
-          "band in PGA is a seeded bootstrap over the motions; in PGV and SI the asymptotic "
-          "one. All rows in <a href=\"fragility.csv\">fragility.csv</a>.</p>\n", fp);
+          "band is a seeded bootstrap over the motions, each resample at what its stripes say "
+          "(above the levels run where none of its motions reach). All rows in <a href=\"fragility.csv\">fragility.csv</a>.</p>\n", fp);
     if (f->count == 0) {
         fputs("<p class=\"note\">No State A or C results with a PGA: no fragility.</p>\n", fp);
         return;

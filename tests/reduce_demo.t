@@ -43,4 +43,13 @@ if command -v gnuplot >/dev/null 2>&1; then
 fi
 check "the demo (synthetic motions) is not set beside the thresholds in use" \
     sh -c "! grep -q 'Shinkansen' results/demo/report.html"
+# how sure: on four motions every fitted band is a bootstrap over them, PGV and SI too (the
+# asymptotic band counts each motion's levels as independent trials: 1.2-1.9 times
+# narrower on make fragility's 21); a band that resamples without a reaching motion
+# reach is open (an empty cell), never closed at the estimate
+tr -d '\r' <results/demo/fragility.csv >frag.csv
+check "fragility.csv: every fitted row's band is a bootstrap over the motions" \
+    sh -c "awk -F, 'NR > 1 && \$8 == \"fitted\" { n++; if (\$0 !~ /bootstrap 1000/) bad = 1 } END { exit bad || !n }' frag.csv"
+check "... no finite band ends at its estimate where resamples held no reaching motion" \
+    sh -c "awk -F, 'NR > 1 && \$8 == \"fitted\" && /none reaching/ && \$7 == \"pga_gal\" && (\$18 != \"\" && \$18 <= \$13) { bad = 1 } END { exit bad }' frag.csv"
 done_testing

@@ -36,7 +36,7 @@ check "beta between 0.25 and 0.55 (0.4 drawn over 40 motions)" \
     sh -c "echo '$qp' | awk -F, '{ exit !(\$14 > 0.25 && \$14 < 0.55) }'"
 check "the IM at 5 % is theta exp(beta Phi^-1(0.05)), below the minimum over motions' band" \
     sh -c "echo '$qp' | awk -F, '{ x = \$13 * exp(-1.6448536 * \$14); d = x - \$22; if (d < 0) d = -d; exit !(d < 1e-4 * x && \$21 == 0.05) }'"
-check "band method: bootstrap 1000/1000" sh -c "echo '$qp' | grep -q ',bootstrap 1000/1000,'"
+check "band method: bootstrap 1000 (every resample fitted)" sh -c "echo '$qp' | grep -q ',bootstrap 1000,'"
 cp results/f/fragility.csv first.csv
 rq reduce f --qp-limits 0.2 --unloading-limits 0.3 >/dev/null 2>&1
 check "seeded: the same fragility.csv twice" cmp -s first.csv results/f/fragility.csv
@@ -80,4 +80,33 @@ if command -v gnuplot >/dev/null 2>&1; then
         sh -c "[ -s results/f/fig_fragility.svg ] && grep -q 'src=\"fig_fragility.svg\"' results/f/report.html"
 fi
 check "... and each motion's crossing" grep -q 'first crossing of 0.20' results/f/report.html
+
+# One motion of six reaching: the resamples that leave it out (about a third) hold no
+# motion reaching at any level, so the median and the IM at 5 % may lie above every level
+# run; the band is open there (an empty cell), not closed by the resamples that happened
+# to hold it (it was [40.8, 93.1] gal with the estimate at its top, over 658 resamples).
+mkdir -p g/jobs
+cat >g/jobs/g.campaign <<'EOF'
+name = g
+model = test
+records = sine:5:1
+seeds = 1:1:6
+pga_g = 0.01:0.01:0.05
+solver.test_scatter = 1
+EOF
+(cd g && rq plan jobs/g.campaign >/dev/null && rq run g -j 2 --quiet >/dev/null 2>&1 &&
+    rq reduce g --qp-limits 0.5 >/dev/null 2>&1)
+one=$(tr -d '\r' <g/results/g/fragility.csv | awk -F, '$5 == "max_qp" && $6 == 0.5 && $7 == "pga_gal"')
+diag "one of six reaching Q/P 0.5: $one"
+check "one of six motions reaches Q/P 0.5 (seed 4), fitted" \
+    sh -c "echo '$one' | awk -F, '\$8 == \"fitted\" && \$9 == 6 && \$10 == 1 { f = 1 } END { exit !f }'"
+check "... the band of theta and of the IM at 5 % open above (empty cells), their lower ends below the estimates" \
+    sh -c "echo '$one' | awk -F, '{ exit !(\$18 == \"\" && \$24 == \"\" && \$17 > 0 && \$17 < \$13 && \$23 > 0 && \$23 < \$22) }'"
+check "... the band column counts every resample: fitted and none reaching" \
+    sh -c "echo '$one' | grep -q '\"bootstrap 1000: [0-9]* fitted, [0-9]* none reaching\"'"
+none=$(echo "$one" | sed -n 's/.*fitted, \([0-9]*\) none reaching.*/\1/p')
+check "... about a third none reaching ((5/6)^6 = 0.335 of 1000: $none)" \
+    sh -c "[ -n '$none' ] && [ '$none' -gt 290 ] && [ '$none' -lt 380 ]"
+check "report.html: the fits table names the open end" \
+    grep -q 'max_qp 0.5, pga_gal</td><td>1 of 6</td>.*<small>\[[0-9.]* gal, above the levels run\]</small>' g/results/g/report.html
 done_testing

@@ -6,7 +6,9 @@
  *   - data drawn from a known lognormal (theta 0.3 g, beta 0.4, 10 stripes x 40
  *     motions): theta and beta recovered within 2 standard errors, and over 400 such
  *     data sets the +-1.96 SE intervals cover the truth about 95 % of the time;
- *   - separation, all-zero and single-stripe tables give no fit, never a number. */
+ *   - separation, all-zero and single-stripe tables give no fit, never a number;
+ *   - what tables without a fit say of theta and the IM at p as limits (fragility_limits):
+ *     above every level when none reached, below every level when all did. */
 #include "fragility.h"
 #include "rng.h"
 #include "tap.h"
@@ -146,8 +148,41 @@ static void test_no_fit(void)
     ok(f.status == FRAGILITY_OK && f.beta > 2, "8, 10, 12 of 20 over a factor 3 of PGA: a (wide) fit, beta %g", f.beta);
 }
 
+static void test_limits(void)
+{
+    struct fragility_fit f;
+    double th, be, im;
+    struct fragility_point none[2] = {{0.1, 5, 0}, {0.2, 5, 0}};
+    fragility_fit_mle(none, 2, &f);
+    ok(fragility_limits(none, 2, &f, 0.05, &th, &be, &im) == FRAGILITY_NONE && th == INFINITY &&
+       im == INFINITY && isnan(be), "none reaching: theta and the IM at 5 %% above every level (%g, %g)", th, im);
+    struct fragility_point all[2] = {{0.1, 5, 5}, {0.2, 5, 5}};
+    fragility_fit_mle(all, 2, &f);
+    ok(fragility_limits(all, 2, &f, 0.05, &th, &be, &im) == FRAGILITY_ALL && th == 0 && im == 0,
+       "all reaching: theta and the IM below every level (%g, %g)", th, im);
+    struct fragility_point sep[3] = {{0.1, 5, 0}, {0.2, 5, 0}, {0.3, 5, 5}};
+    fragility_fit_mle(sep, 3, &f);
+    ok(fragility_limits(sep, 3, &f, 0.05, &th, &be, &im) == FRAGILITY_STEP && be == 0 &&
+       fabs(th - sqrt(0.06)) < 1e-12 && im == th, "separated: a step at the switch (beta 0, IM = theta)");
+    struct fragility_point flat[4] = {{0.1, 2, 1}, {0.2, 2, 1}, {0.3, 2, 1}, {0.4, 2, 1}};
+    fragility_fit_mle(flat, 4, &f);
+    ok(fragility_limits(flat, 4, &f, 0.05, &th, &be, &im) == FRAGILITY_FLAT && be == INFINITY && im == 0 &&
+       isnan(th), "a flat share of 1/2: beta infinite, 5 %% below every level, no median (%g)", th);
+    fragility_limits(flat, 4, &f, 0.6, &th, &be, &im);
+    ok(im == INFINITY, "... and 60 %% above every level");
+    struct fragility_point one[1] = {{0.1, 5, 2}};
+    fragility_fit_mle(one, 1, &f);
+    ok(fragility_limits(one, 1, &f, 0.05, &th, &be, &im) == FRAGILITY_UNKNOWN && isnan(th) && isnan(im),
+       "one stripe with mixed outcomes: nothing known");
+    struct fragility_point two[2] = {{0.1, 20, 10}, {0.2, 25, 21}};
+    fragility_fit_mle(two, 2, &f);
+    ok(fragility_limits(two, 2, &f, 0.05, &th, &be, &im) == FRAGILITY_FITTED && th == f.theta &&
+       im == fragility_im_at(&f, 0.05), "a fit: its own values");
+}
+
 int main(void)
 {
+    test_limits();
     test_beta_band();
     test_normal();
     test_two_stripes();
