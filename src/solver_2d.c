@@ -32,6 +32,7 @@
 #include "datadir.h"
 #include "error.h"
 #include "csv.h"
+#include "history.h"
 #include "indices.h"
 #include "integrator.h"
 #include "model2d.h"
@@ -80,22 +81,22 @@ static void history_header(const struct model2d *m, FILE *fp)
     for (int i = 0; i < m->nq; i++)
         csv_put_text(fp, model2d_dof_name(m, i), 0);
     for (int i = 0; i < m->nq; i++) {
-        const char *dof = model2d_dof_name(m, i);
-        int is_rad = strstr(dof, "_rad") != NULL;
-        snprintf(name, sizeof name, "%.*s_rate_%s", (int)(strlen(dof) - (is_rad ? 4 : 2)), dof,
-                 is_rad ? "rad_s" : "m_s");
+        history_rate_name(model2d_dof_name(m, i), name, sizeof name);
         csv_put_text(fp, name, 0);
     }
-    static const char *const wheel_cols[] = {
-        "q_%s_kn", "p_%s_kn", "qp_%s", "lift_%s_mm", "ds_%s_mm", "sliding_%s",
-        "tread_normal_%s_kn", "tread_tangential_%s_kn", "tread_delta_%s_mm", "tread_angle_%s_rad",
-        "tread_bristle_%s_m", "flange_normal_%s_kn", "flange_tangential_%s_kn",
+    /* history.h's five wheel columns, then the zones' */
+    static const char *const zone_cols[] = {
+        "sliding_%s", "tread_normal_%s_kn", "tread_tangential_%s_kn", "tread_delta_%s_mm",
+        "tread_angle_%s_rad", "tread_bristle_%s_m", "flange_normal_%s_kn", "flange_tangential_%s_kn",
         "flange_delta_%s_mm", "flange_angle_%s_rad", "flange_bristle_%s_m"};
-    for (int w = 0; w < MODEL2D_WHEELS; w++)
-        for (size_t c = 0; c < sizeof wheel_cols / sizeof wheel_cols[0]; c++) {
-            snprintf(name, sizeof name, wheel_cols[c], w == MODEL2D_LEFT ? "l" : "r");
+    for (int w = 0; w < MODEL2D_WHEELS; w++) {
+        const char *label = w == MODEL2D_LEFT ? "l" : "r";
+        history_wheel_header(fp, label);
+        for (size_t c = 0; c < sizeof zone_cols / sizeof zone_cols[0]; c++) {
+            snprintf(name, sizeof name, zone_cols[c], label);
             csv_put_text(fp, name, 0);
         }
+    }
     csv_end_row(fp);
 }
 
@@ -108,15 +109,14 @@ static void history_row(const struct model2d *m, FILE *fp, double t, const doubl
         csv_put_number(fp, y[i], 12, 0);
     for (int w = 0; w < MODEL2D_WHEELS; w++) {
         const struct model2d_wheel *o = &wh[w];
-        double qp = o->lifted || !(o->p_n > 0) ? NAN : o->q_n / o->p_n;
         const double *z = y + 2 * m->nq + MODEL2D_ZONES * w;
         /* a zone without a contact point has the table's "no point" gap: an empty cell,
          * not -1000 mm of penetration */
         double dm[MODEL2D_ZONES];
         for (int zn = 0; zn < MODEL2D_ZONES; zn++)
             dm[zn] = o->delta_m[zn] < -0.5 * CONTACT_NO_POINT_GAP_M ? NAN : o->delta_m[zn] * 1e3;
-        double cols[] = {o->q_n * 1e-3, o->p_n * 1e-3, qp, o->lift_m * 1e3, o->ds_m * 1e3,
-                         o->sliding, o->normal_n[0] * 1e-3, o->tangential_n[0] * 1e-3,
+        history_wheel_values(fp, o->q_n, o->p_n, o->lifted, o->lift_m, o->ds_m);
+        double cols[] = {o->sliding, o->normal_n[0] * 1e-3, o->tangential_n[0] * 1e-3,
                          dm[0], o->angle_rad[0], z[0], o->normal_n[1] * 1e-3,
                          o->tangential_n[1] * 1e-3, dm[1], o->angle_rad[1], z[1]};
         for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)

@@ -44,6 +44,7 @@
 #include "datadir.h"
 #include "error.h"
 #include "csv.h"
+#include "history.h"
 #include "indices.h"
 #include "integrator.h"
 #include "irregularity.h"
@@ -166,11 +167,8 @@ static void history_row(struct run3d *r, double t, const double *y,
     csv_put_number(fp, m->ground ? record_accel_at(m->ground, t) : 0.0, 10, 0);
     for (int i = 0; i < 2 * MODEL3D_NQ; i++)
         csv_put_number(fp, yb[i], 12, 0);
-    for (int w = 0; w < MODEL3D_WHEELS; w++) {
-        double cols[] = {wh[w].q_n * 1e-3, wh[w].p_n * 1e-3, wh[w].lift_m * 1e3, wh[w].ds_m * 1e3};
-        for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++)
-            csv_put_number(fp, cols[c], 10, 0);
-    }
+    for (int w = 0; w < MODEL3D_WHEELS; w++)
+        history_wheel_values(fp, wh[w].q_n, wh[w].p_n, wh[w].lifted, wh[w].lift_m, wh[w].ds_m);
     csv_end_row(fp);
 }
 
@@ -182,15 +180,12 @@ static void history_header(FILE *fp)
     for (int i = 0; i < MODEL3D_NQ; i++)
         csv_put_text(fp, model3d_dof_name(i), 0);
     for (int i = 0; i < MODEL3D_NQ; i++) {
-        snprintf(name, sizeof name, "rate_%s_per_s", model3d_dof_name(i));
+        history_rate_name(model3d_dof_name(i), name, sizeof name);
         csv_put_text(fp, name, 0);
     }
     for (int w = 0; w < MODEL3D_WHEELS; w++) {
-        static const char *const cols[] = {"q_w%d%c_kn", "p_w%d%c_kn", "lift_w%d%c_mm", "ds_w%d%c_mm"};
-        for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++) {
-            snprintf(name, sizeof name, cols[c], w / 2 + 1, w % 2 ? 'r' : 'l');
-            csv_put_text(fp, name, 0);
-        }
+        snprintf(name, sizeof name, "w%d%c", w / 2 + 1, w % 2 ? 'r' : 'l');
+        history_wheel_header(fp, name);
     }
     csv_end_row(fp);
 }

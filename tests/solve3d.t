@@ -49,6 +49,29 @@ check "... with a header naming the DOF, the rails and the wheel forces" \
     sh -c "head -1 '$RQ_TMP/h.csv' | grep -q 'car_y_m.*rail_w4r_z_m.*q_w1l_kn.*p_w4r_kn'"
 rows=$(wc -l <"$RQ_TMP/h.csv")
 check "... one row per 5 ms over 0.5 s plus the header ($rows lines)" test "$rows" -eq 102
+# one spelling for both models' histories (history.h): NAME_rate_UNIT for every DOF, and
+# per wheel q, p, qp, lift, ds (3D named its rates rate_NAME_per_s and had no qp)
+rq solve --history "$RQ_TMP/h2.csv" model=2d record=sine:5:2 pga_g=0.05 duration_s=0.5 >/dev/null 2>&1
+same_names() {
+    tr -d '\r' <"$1" | awk -F, -v wheels="$2" 'NR == 1 {
+        for (i = 1; i <= NF; i++) h[$i] = i
+        for (i = 1; i <= NF; i++) {
+            n = $i
+            if (n ~ /_m$/ && n !~ /bristle/ && !(substr(n, 1, length(n) - 2) "_rate_m_s" in h)) bad = bad " " n
+            if (n ~ /_rad$/ && n !~ /^(tread|flange)_angle/ && !(substr(n, 1, length(n) - 4) "_rate_rad_s" in h)) bad = bad " " n
+        }
+        k = split(wheels, w, " ")
+        for (j = 1; j <= k; j++)
+            for (c = 1; c <= 5; c++) {
+                split("q_%_kn p_%_kn qp_% lift_%_mm ds_%_mm", f, " "); col = f[c]; sub("%", w[j], col)
+                if (!(col in h)) bad = bad " " col
+            }
+        next }
+    NR > 2 { for (j = 1; j <= k; j++) { q = $h["q_" w[j] "_kn"]; p = $h["p_" w[j] "_kn"]; r = $h["qp_" w[j]]
+        if (p > 0 && (r - q / p > 1e-8 || q / p - r > 1e-8)) bad = bad " qp_" w[j] "@" NR } }
+    END { if (bad != "") print bad; exit bad != "" }' | grep . && return 1; return 0; }
+both_same() { same_names "$RQ_TMP/h2.csv" 'l r' && same_names "$RQ_TMP/h.csv" 'w1l w1r w2l w2r w3l w3r w4l w4r'; }
+check "2D and 3D histories: every DOF's rate NAME_rate_UNIT, every wheel's q, p, qp = q / p, lift, ds" both_same
 # Zhai's explicit method past its stability limit blows up (bristles 20 times stiffer
 # than Mindlin's, so that the allowed dt 1e-4 s is too long): the run fails as diverged
 # (exit 1), it is never reported as a derailment.
