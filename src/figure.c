@@ -215,10 +215,17 @@ static double nice_step(double raw)
     return p * (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10);
 }
 
-static void script_head(FILE *gp, enum figure_id id, const char *out)
+int figure_key_height(enum figure_id id, size_t entries)
+{
+    if (entries <= FIGURE_KEY_LINES)
+        return figure_height_px[id];
+    return figure_height_px[id] + FIGURE_KEY_LINE_PX * (int)((entries + 1) / 2 + 1);
+}
+
+static void script_head(FILE *gp, enum figure_id id, int height_px, const char *out)
 {
     fprintf(gp, "set terminal svg size %d,%d fixed enhanced font 'Sans,12' background rgb 'white'\n",
-            figure_width_px[id], figure_height_px[id]);
+            figure_width_px[id], height_px);
     fputs("set encoding utf8\nset output ", gp);
     plot_put_string(gp, out);
     fputs("\nset grid lc rgb '#dddddd'\nset border lw 1\n", gp);
@@ -281,7 +288,11 @@ static int draw_index(struct figure_set *f, enum figure_id id, struct scratch *s
         free(has);
         return RQ_ERR_RUN;
     }
-    script_head(gp, id, f->tmp[id]);
+    size_t entries = ncross ? 1 : 0;
+    for (size_t k = 0; k < cv->ncurves; k++)
+        entries += (size_t)has[k];
+    f->height_px[id] = figure_key_height(id, entries);
+    script_head(gp, id, f->height_px[id], f->tmp[id]);
     fputs("set title ", gp);
     plot_put_string(gp, figure_title[id]);
     fputs(" noenhanced\nset xlabel 'PGA (gal)'\nset x2label 'PGA (g)'\n", gp);
@@ -311,7 +322,11 @@ static int draw_index(struct figure_set *f, enum figure_id id, struct scratch *s
                     "offset -0.4,0 textcolor rgb '#555555' font ',9' noenhanced\n",
                 (int)n, p->who, p->pga_gal, p->pga_gal, 0.98);
     }
-    fputs("set key outside right top Left reverse samplen 2 noenhanced\n", gp);
+    if (entries <= FIGURE_KEY_LINES)
+        fputs("set key outside right top Left reverse samplen 2 noenhanced\n", gp);
+    else
+        fprintf(gp, "set key outside below left vertical maxrows %zu Left reverse samplen 2 "
+                    "noenhanced font ',10'\n", (entries + 1) / 2);
     for (size_t k = 0; k < nlimits; k++) {
         int warn = ix == THRESHOLD_QP && fabs(limits[k] - THRESHOLD_WARNING_QP) < 1e-12;
         fprintf(gp, "set arrow from graph 0, first %.6g to graph 1, first %.6g nohead "
@@ -409,7 +424,8 @@ static int draw_superposition(struct figure_set *f, struct scratch *sc,
     gp = scratch_file(sc, "superposition.gp", &gp_path);
     if (!gp)
         goto done;
-    script_head(gp, id, f->tmp[id]);
+    f->height_px[id] = figure_height_px[id];
+    script_head(gp, id, f->height_px[id], f->tmp[id]);
     fputs("set multiplot layout 1,2 title ", gp);
     plot_put_string(gp, figure_title[id]);
     fputs(" noenhanced\nset size ratio -1\nset key top left opaque box noenhanced\n", gp);

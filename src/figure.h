@@ -40,6 +40,7 @@ struct figure_history {
 
 struct figure_set {
     int drawn[FIGURE_COUNT];
+    int height_px[FIGURE_COUNT];    /* as drawn: figure_height_px, or taller (figure_key_height) */
     char tmp[FIGURE_COUNT][4096];   /* gnuplot's output, until committed */
     char path[FIGURE_COUNT][4096];  /* out_dir/NAME.svg */
     char note[FIGURE_COUNT][320];   /* why a figure was not drawn */
@@ -50,6 +51,14 @@ struct figure_set {
 extern const char *const figure_file[FIGURE_COUNT];  /* "fig_qp_vs_pga.svg", ... */
 extern const char *const figure_title[FIGURE_COUNT];
 extern const int figure_width_px[FIGURE_COUNT], figure_height_px[FIGURE_COUNT];
+/* The height of an index figure whose key holds entries lines: figure_height_px while the
+ * key fits beside the plot (FIGURE_KEY_LINES), else the key goes below it in two columns
+ * and the figure is taller by its rows (FIGURE_KEY_LINE_PX each). Beside the plot gnuplot
+ * drew only the lines that fit, over the curves (make fragility's 21 motions on two
+ * parameter sets: 12 of 43 shown). */
+#define FIGURE_KEY_LINES 16
+#define FIGURE_KEY_LINE_PX 18
+int figure_key_height(enum figure_id id, size_t entries);
 
 /* queue_dir: the campaign's queue (the governing jobs' files), or NULL. */
 int figure_draw(struct figure_set *f, const char *out_dir, const char *queue_dir,

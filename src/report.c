@@ -449,7 +449,7 @@ static void figure(FILE *fp, const struct figure_set *f, enum figure_id id, cons
     fprintf(fp, "<figure id=\"%s\">\n", anchor);
     if (f->drawn[id]) {
         fprintf(fp, "<img class=\"plot\" src=\"%s\" width=\"%d\" height=\"%d\" alt=\"", figure_file[id],
-                figure_width_px[id], figure_height_px[id]);
+                figure_width_px[id], f->height_px[id]);
         html(fp, figure_title[id]);
         fputs("\">\n", fp);
     } else {

@@ -138,9 +138,19 @@ if command -v gnuplot >/dev/null 2>&1; then
         sh -c "grep -q '2d, vertical_ratio=0: sine:5:1' results/vo/report.html && grep -q '2d, vertical_ratio=0.5: sine:5:1' results/vo/report.html"
     check "the report links every spreadsheet written (fragility.csv, limitcurve.csv)" \
         sh -c "grep -q '<a href=\"fragility.csv\">' results/vo/report.html && grep -q '<a href=\"limitcurve.csv\">' results/vo/report.html && [ -f results/vo/limitcurve.csv ]"
+    # 48 curves (24 motions x 2 option values): beside the plot gnuplot drew 40 of their
+    # key lines (and warned); below it in two columns, all of them (figure.h)
+    recs=$(awk 'BEGIN { for (i = 0; i < 24; i++) printf "%s sine:5:%g", (i ? "," : ""), 0.5 + 0.05 * i }')
+    printf 'name = kk\nmodel = test\nrecords = %s\npga_g = 0.01:0.01:0.03\nsolver.test_scatter = 0, 0.2\n' "$recs" >jobs/kk.campaign
+    rq plan jobs/kk.campaign >/dev/null 2>&1 && rq run kk -q >/dev/null 2>&1 && rq reduce kk >kk.out 2>&1
+    # each key line is a <text> and the curve's <title>: 2 x 48
+    keys=$(grep -o '>sine:5:[0-9.]* (test default, test_scatter=0[.2]*)<' results/kk/fig_qp_vs_pga.svg | wc -l)
+    check "48 curves: every one in the figure's key ($keys = 2 x 48), no gnuplot warning" \
+        sh -c "[ $keys -eq 96 ] && ! grep -q 'difficulty fitting' kk.out"
+    h=$(head -5 results/kk/fig_qp_vs_pga.svg | grep -o 'width="860" height="[0-9]*"' | head -1)
+    check "... the figure taller for its key ($h), and the report's image as tall" \
+        sh -c "[ -n '$h' ] && [ '$h' != 'width=\"860\" height=\"460\"' ] && grep -qF 'fig_qp_vs_pga.svg\" $h' results/kk/report.html"
 else
-    ok "# SKIP gnuplot not found"
-    ok "# SKIP gnuplot not found"
-    ok "# SKIP gnuplot not found"
+    for i in 1 2 3 4 5; do ok "# SKIP gnuplot not found"; done
 fi
 done_testing
