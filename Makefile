@@ -204,7 +204,13 @@ install: $(BUILD)/railquake
 	  $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 0755 $(BUILD)/railquake $(DESTDIR)$(PREFIX)/bin/railquake
 	install -m 0644 man/railquake.1 $(DESTDIR)$(PREFIX)/share/man/man1/railquake.1
-	cp -R records models $(DESTDIR)$(PREFIX)/share/railquake/
+	# the shipped kinds of file alone, as regular files (cp -R took editor backups, a
+	# user's scratch files and a symlinked directory as a link into the tree)
+	install -d $(DESTDIR)$(PREFIX)/share/railquake/records $(DESTDIR)$(PREFIX)/share/railquake/models/profiles
+	install -m 0644 records/*.rec records/*.site $(DESTDIR)$(PREFIX)/share/railquake/records/
+	install -m 0644 models/*.params models/README.md $(DESTDIR)$(PREFIX)/share/railquake/models/
+	install -m 0644 models/profiles/*.prof models/profiles/README.md \
+	  $(DESTDIR)$(PREFIX)/share/railquake/models/profiles/
 	# the shipped campaigns alone: jobs/NAME/ holds a local campaign's queue and journal
 	install -d $(DESTDIR)$(PREFIX)/share/railquake/jobs
 	install -m 0644 jobs/*.campaign $(DESTDIR)$(PREFIX)/share/railquake/jobs/

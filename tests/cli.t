@@ -144,4 +144,20 @@ inst=$RQ_TMP/root2/usr/share/railquake/jobs
 check "make install copies the shipped campaigns ($(ls "$RQ_TOP"/jobs/*.campaign | wc -l))" \
     [ "$(ls "$inst"/*.campaign | wc -l)" -eq "$(ls "$RQ_TOP"/jobs/*.campaign | wc -l)" ]
 check "  and nothing of a campaign run in the tree (no jobs/demo/)" [ ! -e "$inst/demo" ]
+# ... and of records/ and models/ the shipped kinds alone, as regular files
+t=$RQ_TMP/tree3
+mkdir -p "$t/jobs" "$t/records" "$t/models/profiles"
+for f in Makefile man; do ln -s "$RQ_TOP/$f" "$t/$f"; done
+cp "$RQ_TOP"/jobs/*.campaign "$t/jobs/"
+cp "$RQ_TOP"/records/*.rec "$RQ_TOP"/records/*.site "$t/records/"
+cp "$RQ_TOP"/models/*.params "$RQ_TOP"/models/README.md "$t/models/"
+cp "$RQ_TOP"/models/profiles/* "$t/models/profiles/"
+echo scratch >"$t/records/my-notes.txt~"
+echo old >"$t/models/crh-2d.params.orig"
+make -s -C "$t" -o "$b/railquake" install BUILD="$b" DESTDIR="$RQ_TMP/root3" PREFIX=/usr >/dev/null 2>"$err"
+share=$RQ_TMP/root3/usr/share/railquake
+check "make install: every shipped record and parameter file" \
+    sh -c "[ \$(ls '$share'/records/*.rec | wc -l) -eq $(ls "$RQ_TOP"/records/*.rec | wc -l) ] && [ -f '$share/models/crh-3d.params' ] && [ -f '$share/models/profiles/s1002.prof' ]"
+check "  no editor backup or scratch file beside them" \
+    sh -c "[ ! -e '$share/records/my-notes.txt~' ] && [ ! -e '$share/models/crh-2d.params.orig' ]"
 done_testing
