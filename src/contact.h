@@ -281,10 +281,11 @@ int contact_table_lookup_memo(const struct contact_table *t, struct contact_memo
 /* Where the first order in dphi of a one-row table without gap profiles holds:
  * |dphi| <= CONTACT_FIRST_ORDER_MAX_RAD. On S1002 / 60E1 its closest gap is off the
  * exact geometry by up to 13 um at 1 mrad and 81 um at 3 mrad, both at the flange root
- * (tests/test_contact.c), against a 61 um static approach; far beyond it makes false
- * potential wells: the 3D lumped rail at 300 km/h rolled 14-30 mrad with the wheel held
- * at the flange-root cell (ds 5.19 mm) and Q/P -0.75. Returns 1 when t is such a table
- * and |dphi| is beyond the bound (the solvers then stop the run: exit 1), else 0. */
+ * (tests/test_contact_roll_geometry.c), against a 61 um static approach; far beyond it
+ * makes false potential wells: the 3D lumped rail at 300 km/h rolled 14-30 mrad with the
+ * wheel held at the flange-root cell (ds 5.19 mm) and Q/P -0.75. Returns 1 when t is
+ * such a table and |dphi| is beyond the bound (the solvers then stop the run: exit 1),
+ * else 0. */
 #define CONTACT_FIRST_ORDER_MAX_RAD 1e-3
 int contact_table_roll_beyond(const struct contact_table *t, double dphi_rad);
 /* The node derivatives of the interpolants (slopes along ds and dphi, the cross
