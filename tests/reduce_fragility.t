@@ -86,14 +86,7 @@ check "... and each motion's crossing" grep -q 'first crossing of 0.20' results/
 # run; the band is open there (an empty cell), not closed by the resamples that happened
 # to hold it (it was [40.8, 93.1] gal with the estimate at its top, over 658 resamples).
 mkdir -p g/jobs
-cat >g/jobs/g.campaign <<'EOF'
-name = g
-model = test
-records = sine:5:1
-seeds = 1:1:6
-pga_g = 0.01:0.01:0.05
-solver.test_scatter = 1
-EOF
+printf 'name = g\nmodel = test\nrecords = sine:5:1\nseeds = 1:1:6\npga_g = 0.01:0.01:0.05\nsolver.test_scatter = 1\n' >g/jobs/g.campaign
 (cd g && rq plan jobs/g.campaign >/dev/null && rq run g -j 2 --quiet >/dev/null 2>&1 &&
     rq reduce g --qp-limits 0.5 >/dev/null 2>&1)
 one=$(tr -d '\r' <g/results/g/fragility.csv | awk -F, '$5 == "max_qp" && $6 == 0.5 && $7 == "pga_gal"')

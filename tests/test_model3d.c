@@ -14,6 +14,7 @@
 #include "model3d.h"
 #include "model3d_static.h"
 #include "solver.h"
+#include "model3d_test.h"
 #include "tap.h"
 #include "solve3d.h"
 
@@ -22,12 +23,6 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int load(struct model3d *m, struct kvfile *kv, const struct model3d_options *opt)
-{
-    memset(kv, 0, sizeof *kv);
-    return kvfile_read(kv, "models/crh-3d.params") < 0 ? -1 : model3d_init(m, kv, opt);
-}
 
 /* Q' / P' of the left wheel in the frame of its rolled rail (the table's frame; the
  * rail rolls at rest on the lumped track, 0 on the rigid one): the force (Q, -P) turned
@@ -56,7 +51,7 @@ static void test_static(void)
     struct model3d m;
     struct model3d_static_info info;
     double y[MODEL3D_NY];
-    if (load(&m, &kv, NULL) < 0 || model3d_static_solve(&m, y, &info) < 0) {
+    if (model3d_test_load(&m, &kv, NULL) < 0 || model3d_static_solve(&m, y, &info) < 0) {
         ok(0, "static equilibrium");
         return;
     }
@@ -95,7 +90,7 @@ static double rolling_qp(const char *track)
     struct model3d_options opt = {.track = track, .dampers = 1, .creep = 1};
     struct model3d_static_info info;
     double y[MODEL3D_NY], want = NAN;
-    if (load(&m, &kv, &opt) == 0 && (m.speed_m_s = 300 / 3.6) > 0 &&
+    if (model3d_test_load(&m, &kv, &opt) == 0 && (m.speed_m_s = 300 / 3.6) > 0 &&
         model3d_static_solve(&m, y, &info) == 0) {
         const struct model3d_wheel *w = &info.wheels[0];
         double a = w->angle_rad[0], spin = m.f23_ref_n_m * (w->normal_n[0] / m.n_ref_n) * sin(a) /
@@ -139,12 +134,6 @@ struct series {
     double t[MAX_SAMPLES], x[MAX_SAMPLES];
 };
 
-static int rhs(double t, const double *y, double *ydot, void *user)
-{
-    model3d_eval(user, t, y, ydot, NULL);
-    return 0;
-}
-
 static int sample(double t, const double *y, void *user)
 {
     struct series *s = user;
@@ -157,14 +146,7 @@ static int sample(double t, const double *y, void *user)
 
 static int run(struct model3d *m, double *y, double t_end, struct series *s)
 {
-    static int col_ptr[MODEL3D_NY + 1], row_idx[MODEL3D_NY * MODEL3D_NY];
-    double atol[MODEL3D_NY], typical[MODEL3D_NY];
-    int nnz;
-    model3d_pattern(col_ptr, row_idx, &nnz, NULL);
-    model3d_scales(1e-9, atol, typical);
-    struct integrator_system sys = {.n = MODEL3D_NY, .n_q = MODEL3D_NQ, .rhs = rhs,
-                                    .col_ptr = col_ptr, .row_idx = row_idx, .nnz = nnz,
-                                    .atol = atol, .typical = typical, .user = m};
+    struct integrator_system sys = model3d_test_system(m, 1e-9);
     struct integrator_options o = {.t0 = 0, .t_end = t_end, .rtol = 1e-8, .sample_dt_s = 1e-3,
                                    .sample = sample, .sample_user = s};
     struct integrator_stats st;
@@ -193,7 +175,7 @@ static void test_lateral_decay(void)
     struct kvfile kv;
     struct model3d m;
     double y0[MODEL3D_NY], y[MODEL3D_NY];
-    if (load(&m, &kv, NULL) < 0 || model3d_static_solve(&m, y0, NULL) < 0) {
+    if (model3d_test_load(&m, &kv, NULL) < 0 || model3d_static_solve(&m, y0, NULL) < 0) {
         ok(0, "model");
         return;
     }
@@ -259,7 +241,7 @@ static void test_critical_speed(void)
 {
     struct kvfile kv;
     struct model3d m;
-    if (load(&m, &kv, NULL) < 0) {
+    if (model3d_test_load(&m, &kv, NULL) < 0) {
         ok(0, "model");
         return;
     }
@@ -299,7 +281,7 @@ static void test_follows_profile(void)
     struct irregularity_spectrum spec;
     struct irregularity irr = {0};
     double y0[MODEL3D_NY], y[MODEL3D_NY];
-    if (load(&m, &kv, &opt) < 0 || kvfile_read(&ikv, "models/irregularity-class6.params") < 0 ||
+    if (model3d_test_load(&m, &kv, &opt) < 0 || kvfile_read(&ikv, "models/irregularity-class6.params") < 0 ||
         irregularity_spectrum_read(&spec, &ikv) < 0 || irregularity_generate(&irr, &spec, 5) < 0) {
         ok(0, "model and irregularity");
         return;
@@ -377,7 +359,7 @@ static void test_bounce_pitch(void)
     struct model3d m;
     struct model3d_options opt = {.dampers = 0, .creep = 0};
     double y0[MODEL3D_NY], y[MODEL3D_NY];
-    if (load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y0, NULL) < 0) {
+    if (model3d_test_load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y0, NULL) < 0) {
         ok(0, "model");
         return;
     }
@@ -439,7 +421,7 @@ static void test_rail_section(void)
     struct kvfile kv, kv2 = {0};
     struct model3d m;
     struct model2d m2;
-    if (load(&m, &kv, NULL) < 0 || kvfile_read(&kv2, "models/crh-2d.params") < 0 ||
+    if (model3d_test_load(&m, &kv, NULL) < 0 || kvfile_read(&kv2, "models/crh-2d.params") < 0 ||
         model2d_init(&m2, &kv2, NULL) < 0) {
         ok(0, "models");
         return;

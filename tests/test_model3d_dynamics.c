@@ -11,6 +11,7 @@
 #include "model3d.h"
 #include "model3d_static.h"
 #include "solver.h"
+#include "model3d_test.h"
 #include "tap.h"
 #include "solve3d.h"
 
@@ -18,18 +19,6 @@
 
 #include <math.h>
 #include <string.h>
-
-static int load(struct model3d *m, struct kvfile *kv, const struct model3d_options *opt)
-{
-    memset(kv, 0, sizeof *kv);
-    return kvfile_read(kv, "models/crh-3d.params") < 0 ? -1 : model3d_init(m, kv, opt);
-}
-
-static int rhs(double t, const double *y, double *ydot, void *user)
-{
-    model3d_eval(user, t, y, ydot, NULL);
-    return 0;
-}
 
 /* ---- the car body's sway and roll against a hand calculation ----------------------------- */
 
@@ -130,7 +119,7 @@ static void test_sway_roll(void)
     struct model3d_options opt = {.dampers = 0, .creep = 0};
     static double y0[MODEL3D_NY], k[SUB_N * SUB_N], mm[SUB_N * SUB_N];
     double kh[16], mh[16], asym;
-    if (load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y0, NULL) < 0 ||
+    if (model3d_test_load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y0, NULL) < 0 ||
         hand_sway_roll(&kv, RQ_G_M_S2, kh, mh) < 0) {
         ok(0, "model");
         return;
@@ -171,7 +160,7 @@ static void test_bump_stop(void)
     struct kvfile kv;
     struct model3d m;
     static double y[MODEL3D_NY];
-    if (load(&m, &kv, NULL) < 0) {
+    if (model3d_test_load(&m, &kv, NULL) < 0) {
         ok(0, "model");
         return;
     }
@@ -244,17 +233,10 @@ static int steady_push(double a_g, double t_end, const char *track, struct stick
     struct model3d m;
     static double y[MODEL3D_NY];
     struct model3d_options opt = {.track = track, .dampers = 1, .creep = 1};
-    if (load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y, NULL) < 0)
+    if (model3d_test_load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y, NULL) < 0)
         return -1;
     m.ground = &rec;
-    static int col_ptr[MODEL3D_NY + 1], row_idx[MODEL3D_NY * MODEL3D_NY];
-    double atol[MODEL3D_NY], typical[MODEL3D_NY];
-    int nnz;
-    model3d_pattern(col_ptr, row_idx, &nnz, NULL);
-    model3d_scales(1e-8, atol, typical);
-    struct integrator_system sys = {.n = MODEL3D_NY, .n_q = MODEL3D_NQ, .rhs = rhs,
-                                    .col_ptr = col_ptr, .row_idx = row_idx, .nnz = nnz,
-                                    .atol = atol, .typical = typical, .user = &m};
+    struct integrator_system sys = model3d_test_system(&m, 1e-8);
     struct integrator_options io = {.t0 = 0, .t_end = t_end, .rtol = 1e-6, .sample_dt_s = 1e-3,
                                     .sample = stick_sample, .sample_user = o};
     struct integrator_stats st;
@@ -289,7 +271,7 @@ static void test_blend_continuous(void)
     struct kvfile kv;
     struct model3d m;
     static double y[MODEL3D_NY];
-    if (load(&m, &kv, NULL) < 0 || model3d_static_solve(&m, y, NULL) < 0) {
+    if (model3d_test_load(&m, &kv, NULL) < 0 || model3d_static_solve(&m, y, NULL) < 0) {
         ok(0, "model");
         return;
     }
@@ -373,7 +355,7 @@ static void test_pattern_zeros(void)
     static unsigned char zero[MODEL3D_NY * MODEL3D_NY];
     double y0[MODEL3D_NY], y[MODEL3D_NY], f0[MODEL3D_NY], f1[MODEL3D_NY];
     struct model3d_options opt = {.track = "lumped", .dampers = 1, .creep = 1};
-    if (load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y0, NULL) < 0) {
+    if (model3d_test_load(&m, &kv, &opt) < 0 || model3d_static_solve(&m, y0, NULL) < 0) {
         ok(0, "model");
         return;
     }
