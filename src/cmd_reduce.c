@@ -218,11 +218,15 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
         if (g->options && g->options[0])
             printf(", %s", g->options);
         if (g->c.status == THRESHOLD_REACHED || g->c.status == THRESHOLD_AT_LOWEST)
-            printf("): %s%.1f gal = %.4f g, governed by %s\n",
+            printf("): %s%.1f gal = %.4f g, governed by %s",
                    g->c.status == THRESHOLD_AT_LOWEST ? "at most " : "", g->c.pga_gal,
                    g->c.pga_g, g->record);
         else
-            printf("): %s\n", threshold_status_name(g->c.status));
+            printf("): %s", threshold_status_name(g->c.status));
+        /* what may lower it (a record not run, or run only below it) belongs beside it */
+        if (g->note[0])
+            printf(" (%s)", g->note);
+        putchar('\n');
     }
     if (sp->npairs)
         printf("superposition: %zu A, B, C sets\n", sp->npairs);

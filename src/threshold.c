@@ -301,6 +301,51 @@ static int add_curve(struct threshold_table *t, const struct reduce_set *s, cons
     return RQ_OK;
 }
 
+/* The records of group rep (a set) whose every level failed or is not done (s->missing, no
+ * result at all): a row per index and limit, no data, its missing levels counted, so the
+ * record stays in thresholds.csv and the governing row names it (it was dropped: the
+ * minimum over the other records read as the warning threshold). */
+static int add_missing_curves(struct threshold_table *t, const struct reduce_set *s,
+                              const struct reduce_row *rep, size_t group_first_row,
+                              const struct threshold_limits *lim)
+{
+    for (size_t i = 0; i < s->n_missing; i++) {
+        const struct reduce_row *m = &s->missing[i];
+        if (strcmp(m->p.state, "C") || isnan(m->p.pga_gal) || group_cmp(m, rep))
+            continue;
+        int seen = 0;   /* a curve of results, or added already */
+        for (size_t k = group_first_row; k < t->count && !seen; k++)
+            seen = !strcmp(t->rows[k].record, m->p.record);
+        if (seen)
+            continue;
+        size_t levels = 0;
+        for (size_t k = 0; k < s->n_missing; k++)
+            levels += reduce_same_curve(&s->missing[k], m) && !strcmp(s->missing[k].p.state, "C");
+        for (size_t b = 0; b < lim->nix; b++) {
+            size_t nl;
+            const double *limits = threshold_limits_of(lim, lim->ix[b], &nl);
+            for (size_t k = 0; k < nl; k++) {
+                struct threshold_row row;
+                memset(&row, 0, sizeof row);
+                row.record = m->p.record;
+                row.model = m->p.model;
+                row.params = m->params;
+                row.options = m->options;
+                row.index = lim->ix[b];
+                row.limit = limits[k];
+                threshold_cross(NULL, 0, limits[k], &row.c);
+                row.c.missing_above = levels;
+                snprintf(row.note, sizeof row.note, "all %zu level%s failed or not done", levels,
+                         levels == 1 ? "" : "s");
+                int rc = push_row(t, &row);
+                if (rc < 0)
+                    return rc;
+            }
+        }
+    }
+    return RQ_OK;
+}
+
 static int is_bound(enum threshold_status st)
 {
     return st == THRESHOLD_REACHED || st == THRESHOLD_AT_LOWEST;
@@ -312,7 +357,7 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
                           enum threshold_index headline)
 {
     memset(g, 0, sizeof *g);
-    const struct threshold_row *best = NULL, *untested = NULL;
+    const struct threshold_row *best = NULL, *untested = NULL, *unrun = NULL;
     double min_pgv = NAN, min_si = NAN, top = NAN;
     int any_data = 0, incomplete = 0;
     for (size_t i = first; i < last; i++) {
@@ -324,6 +369,10 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
         g->options = r->options;
         any_data |= r->c.status != THRESHOLD_NO_DATA;
         incomplete |= r->c.status == THRESHOLD_INCOMPLETE;
+        if (r->c.status == THRESHOLD_NO_DATA && r->c.missing_above > 0) {
+            unrun = r;      /* add_missing_curves: no level of it has a result */
+            incomplete = 1;
+        }
         if (!isnan(r->c.max_level_gal))
             top = isnan(top) ? r->c.max_level_gal : fmax(top, r->c.max_level_gal);
         if (!is_bound(r->c.status))
@@ -351,6 +400,17 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
         if (any_data)
             snprintf(g->note, sizeof g->note, "no record reaches %g up to %.4g gal%s", limit, top,
                      incomplete ? "; levels of some failed or are not done" : "");
+        return;
+    }
+    if (unrun) {
+        /* a record without any result may govern at any level: said first */
+        g->record = best->record;
+        g->c = best->c;
+        g->c.pgv_cm_s = min_pgv;
+        g->c.si_cm = min_si;
+        snprintf(g->note, sizeof g->note, "%.120s may govern: none of its %zu level%s has a result "
+                 "(failed or not done)", unrun->record, unrun->c.missing_above,
+                 unrun->c.missing_above == 1 ? "" : "s");
         return;
     }
     g->record = best->record;
@@ -462,6 +522,9 @@ int threshold_compute(struct threshold_table *t, const struct reduce_set *s,
                 goto fail;
             j = k;
         }
+        rc = add_missing_curves(t, s, c[i], group_first_row, &lim);
+        if (rc < 0)
+            goto fail;
         rc = add_governing(t, group_first_row, &lim);
         if (rc < 0)
             goto fail;
