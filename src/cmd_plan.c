@@ -1,9 +1,10 @@
 /* cmd_plan.c — the 'plan' verb: expand a campaign's grid into job files in
  * jobs/NAME/queue/pending/. Idempotent: a job already in the queue (any state) is left
  * alone, so re-planning an edited campaign adds only the new jobs; jobs in the queue
- * that are no longer in the grid are reported as stale (and moved to stale/ with
- * --prune). --dry-run writes nothing and says, per job, whether it is done or why it
- * will run.
+ * on none of the grid's curves (a key, parameter file or record changed: report_stale)
+ * are stale and move to stale/ (--keep-stale: reported only), the levels the ladder and
+ * reduce --refine added stay. --dry-run writes nothing and says, per job, whether it is
+ * done or why it will run.
  * Order: every job of the grid is expanded and its ID computed (its parameter file
  * read) before anything is created, so a bad campaign leaves no directory behind; the
  * new job files are written to jobs/NAME/plan.tmp.XXXXXX/ and renamed into pending/
@@ -18,6 +19,7 @@
 #include "journal.h"
 #include "ladder.h"
 #include "queue.h"
+#include "refine.h"
 #include "solver.h"
 #include "strlist.h"
 #include "textfile.h"
@@ -32,13 +34,18 @@
 #include <unistd.h>
 
 static const char plan_usage[] =
-    "usage: railquake plan CAMPAIGN.campaign [-n|--dry-run] [--prune]\n"
+    "usage: railquake plan CAMPAIGN.campaign [-n|--dry-run] [--keep-stale]\n"
     "\n"
     "Expands the campaign's grid into jobs/NAME/queue/pending/ID.job (ID: a hash of the\n"
     "job's keys, its parameter file's content and the solver version).\n"
     "  -n, --dry-run  write nothing; say per job: done, or will run and why\n"
     "                 (new, failed k times, interrupted, output missing)\n"
-    "  --prune        move stale jobs (in the queue, no longer in the campaign) to stale/\n"
+    "Jobs in the queue that are no longer the campaign's (a key, a parameter file or a\n"
+    "record changed; not the levels its ladder or reduce --refine added) move to stale/:\n"
+    "their results stay, reduce leaves them out, and a plan that takes them back revives\n"
+    "them.\n"
+    "  --keep-stale   leave them where they are (reduce then reads their results too)\n"
+    "  --prune        the default (accepted for scripts)\n"
     "Exit: 0 ok, 1 I/O error or a runner holds the campaign, 2 bad campaign file.\n";
 
 struct plan {
@@ -48,6 +55,8 @@ struct plan {
     struct journal_summary js;
     char (*ids)[17];            /* the grid's and the ladder's IDs, sorted after expansion */
     size_t n_ids;
+    char (*curves)[17];         /* the grid's curve IDs (job_curve_id_of_keys), sorted, unique */
+    size_t n_curves;
     size_t n_new, n_queued, n_done, n_revived;
     struct ladder_plan ladder;
     size_t n_ladder_new;
@@ -271,6 +280,29 @@ done:
 
 static int cmp_id(const void *a, const void *b) { return strcmp(a, b); }
 
+/* The grid's curves (its jobs' IDs without the PGA) into p->curves, sorted and unique:
+ * the curves whose refinements (reduce --refine) are still the campaign's. */
+static int compute_curves(struct plan *p)
+{
+    int rc = RQ_OK;
+    p->curves = malloc((p->c.n_jobs ? p->c.n_jobs : 1) * sizeof *p->curves);
+    if (!p->curves)
+        return error_run("out of memory");
+    for (size_t k = 0; k < p->c.n_jobs && rc == RQ_OK; k++) {
+        struct kvfile kv;
+        if ((rc = campaign_job(&p->c, k, &kv)) < 0)
+            return rc;
+        rc = job_curve_id_of_keys(&kv, p->curves[k]);
+        kvfile_release(&kv);
+    }
+    qsort(p->curves, p->c.n_jobs, sizeof p->curves[0], cmp_id);
+    p->n_curves = 0;
+    for (size_t k = 0; k < p->c.n_jobs; k++)
+        if (!p->n_curves || strcmp(p->curves[k], p->curves[p->n_curves - 1]))
+            memmove(p->curves[p->n_curves++], p->curves[k], 17);
+    return rc;
+}
+
 /* Every grid point's ID (its parameter file read) into p->ids, in grid order: all the
  * input is checked before anything is written. */
 static int compute_ids(struct plan *p)
@@ -283,7 +315,7 @@ static int compute_ids(struct plan *p)
         rc = check_job(p, &kv, p->ids[k]);
         kvfile_release(&kv);
     }
-    if (rc < 0)
+    if (rc < 0 || (rc = compute_curves(p)) < 0)
         return rc;
     char (*sorted)[17] = malloc((p->c.n_jobs ? p->c.n_jobs : 1) * sizeof *sorted);
     if (!sorted)
@@ -362,21 +394,46 @@ static int stage_commit(struct plan *p)
 }
 
 /* Jobs in the queue that the grid no longer has. */
-static int report_stale(struct plan *p, int dry_run, int prune)
+/* Is queued job id (in state st) a refinement of one of the grid's curves (reduce
+ * --refine's job file, refine.h's REFINE_JOB_HEADER, on a curve the grid still has)? A
+ * level the grid itself no longer lists is stale like any other. */
+static int is_refinement(struct plan *p, enum queue_state st, const char *id, int *on)
+{
+    char path[QUEUE_PATH_MAX], curve[17], *text = NULL;
+    size_t len = 0, hl = strlen(REFINE_JOB_HEADER);
+    struct kvfile kv = {0};
+    *on = 0;
+    int rc = textfile_read(queue_job_path(&p->q, st, id, path), &text, &len, TEXTFILE_MAX_SMALL);
+    if (rc == RQ_OK && len > hl && !memcmp(text, REFINE_JOB_HEADER, hl) &&
+        kvfile_parse(&kv, path, text, len) == RQ_OK && job_curve_id_of_keys(&kv, curve) == RQ_OK)
+        *on = bsearch(curve, p->curves, p->n_curves, sizeof p->curves[0], cmp_id) != NULL;
+    kvfile_release(&kv);
+    free(text);
+    return rc == RQ_ERR_INPUT ? RQ_OK : rc;   /* a job file unread is not the campaign's */
+}
+
+/* Jobs in the queue that are no longer the campaign's (neither the grid's, the ladder's
+ * nor a refinement of a curve it still has: a key, a level, a parameter file or a record
+ * changed) move to stale/ (keep: stay where they are), so
+ * that reduce never reads their results beside the new ones; their results stay, and
+ * a later plan that takes them back revives them. Running jobs stay (the next plan). */
+static int report_stale(struct plan *p, int dry_run, int keep)
 {
     size_t n_stale = 0;
     static const enum queue_state states[] = {QUEUE_PENDING, QUEUE_RUNNING, QUEUE_DONE, QUEUE_FAILED};
     for (size_t s = 0; s < sizeof states / sizeof states[0]; s++) {
         struct queue_ids ids;
-        int rc = queue_list(&p->q, states[s], &ids);
+        int rc = queue_list(&p->q, states[s], &ids), on = 0;
         if (rc < 0)
             return rc;
-        for (size_t i = 0; i < ids.count; i++) {
+        for (size_t i = 0; i < ids.count && rc == RQ_OK; i++) {
             if (bsearch(ids.id[i], p->ids, p->n_ids, sizeof p->ids[0], cmp_id))
+                continue;
+            if ((rc = is_refinement(p, states[s], ids.id[i], &on)) < 0 || on)
                 continue;
             n_stale++;
             int moved = 0;
-            if (prune && !dry_run && states[s] != QUEUE_RUNNING) {
+            if (!keep && !dry_run && states[s] != QUEUE_RUNNING) {
                 struct queue_job j;
                 if (queue_job_lock(&p->q, ids.id[i], &j) == 0) {
                     moved = j.state == (int)states[s] && queue_job_move(&p->q, &j, QUEUE_STALE) == 0;
@@ -384,13 +441,16 @@ static int report_stale(struct plan *p, int dry_run, int prune)
                 }
             }
             printf("stale %s (%s%s): no longer in %s\n", ids.id[i], queue_state_names[states[s]],
-                   moved ? ", moved to stale/" : "", p->c.path);
+                   moved ? ", moved to stale/" : dry_run && !keep ? ", would move to stale/" : "",
+                   p->c.path);
         }
         queue_ids_release(&ids);
+        if (rc < 0)
+            return rc;
     }
-    if (n_stale && !prune)
-        printf("%zu stale job%s kept (use --prune to move them to stale/)\n", n_stale,
-               n_stale == 1 ? "" : "s");
+    if (n_stale && keep)
+        printf("%zu stale job%s kept (--keep-stale): reduce reads their results with the "
+               "campaign's\n", n_stale, n_stale == 1 ? "" : "s");
     return RQ_OK;
 }
 
@@ -437,7 +497,7 @@ static int plan_ladder(struct plan *p, int dry_run)
     return rc;
 }
 
-static int plan_run(struct plan *p, const char *path, int dry_run, int prune)
+static int plan_run(struct plan *p, const char *path, int dry_run, int keep)
 {
     char jpath[QUEUE_PATH_MAX];
     int rc = campaign_load(&p->c, path);
@@ -472,7 +532,7 @@ static int plan_run(struct plan *p, const char *path, int dry_run, int prune)
     if (rc < 0 || (rc = plan_ladder(p, dry_run)) < 0)
         return rc;
     qsort(p->ids, p->n_ids, sizeof p->ids[0], cmp_id);
-    if (p->have_queue && (rc = report_stale(p, dry_run, prune)) < 0)
+    if (p->have_queue && (rc = report_stale(p, dry_run, keep)) < 0)
         return rc;
     if (!dry_run)
         printf("plan %s: %zu jobs: %zu new, %zu already queued (%zu done)%s -> %s/queue/pending/\n",
@@ -490,22 +550,23 @@ static int plan_run(struct plan *p, const char *path, int dry_run, int prune)
     return RQ_OK;
 }
 
-enum { OPT_PRUNE = CLI_LONG };
+enum { OPT_PRUNE = CLI_LONG, OPT_KEEP_STALE };
 
 static const struct cli_option plan_options[] = {
-    {"dry-run", 'n', NULL}, {"prune", OPT_PRUNE, NULL}, {0}};
+    {"dry-run", 'n', NULL}, {"prune", OPT_PRUNE, NULL}, {"keep-stale", OPT_KEEP_STALE, NULL}, {0}};
 
 int cmd_plan(int argc, char **argv)
 {
     const char *arg;
-    int dry_run = 0, prune = 0, opt;
+    int dry_run = 0, keep = 0, opt;
     struct cli c;
     cli_init(&c, "plan", plan_usage, plan_options, argc, argv);
     while ((opt = cli_next(&c, &arg)) > CLI_HELP) {
         if (opt == 'n')
             dry_run = 1;
-        else
-            prune = 1;
+        else if (opt == OPT_KEEP_STALE)
+            keep = 1;
+        /* --prune: what plan does by default since 0.3 (kept for scripts) */
     }
     int rc = cli_finish(&c, opt, 1, 1, "campaign file");
     if (rc != RQ_OK)
@@ -519,7 +580,7 @@ int cmd_plan(int argc, char **argv)
     if (rc == RQ_OK)
         textfile_hold_writes();   /* what the campaign derives stays in memory until checked */
     if (rc == RQ_OK)
-        rc = plan_run(&p, path, dry_run, prune);
+        rc = plan_run(&p, path, dry_run, keep);
     /* plan works in the campaign's project: the FILE:LINE of its messages is there */
     if (rc == RQ_ERR_INPUT && moved)
         fprintf(stderr, "railquake: note: the file names above are relative to the project directory %s\n",
@@ -528,6 +589,7 @@ int cmd_plan(int argc, char **argv)
     if (p.have_stage)       /* a failed plan queues nothing of its grid */
         stage_clean(&p);
     free(p.ids);
+    free(p.curves);
     for (size_t i = 0; i < p.n_models; i++)
         free(p.models[i]);
     free(p.models);

@@ -438,6 +438,9 @@ int cmd_reduce(int argc, char **argv)
         rc = set.replaced ? error_input(paths.jobs, 0, "every result (%zu) is of a job planned again "
                                         "since its inputs changed; run 'railquake run %s' first",
                                         set.replaced, paths.name)
+                          : set.stale ? error_input(paths.jobs, 0, "no job results of the campaign: "
+                                                    "the %zu here are of stale jobs (no longer in it); "
+                                                    "run 'railquake run %s' first", set.stale, paths.name)
                           : error_input(paths.jobs, 0, "no job results (*.csv); run 'railquake run "
                                         "%s' first", paths.name);
         goto done;

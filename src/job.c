@@ -375,6 +375,21 @@ int job_id_of_keys(const struct kvfile *kv, char *id)
     return rc;
 }
 
+int job_curve_id_of_keys(const struct kvfile *kv, char *id)
+{
+    struct kvfile levels = {0};   /* kv's entries but the PGA (borrowed, not copied) */
+    levels.path = kv->path;
+    levels.entries = malloc((kv->count ? kv->count : 1) * sizeof *levels.entries);
+    if (!levels.entries)
+        return error_run("out of memory");
+    for (size_t i = 0; i < kv->count; i++)
+        if (strcmp(kv->entries[i].key, "pga_g") && strcmp(kv->entries[i].key, "pga_gal"))
+            levels.entries[levels.count++] = kv->entries[i];
+    int rc = job_id_of_keys(&levels, id);
+    free(levels.entries);
+    return rc;
+}
+
 void job_release(struct job *job)
 {
     kvfile_release(&job->keys);

@@ -54,6 +54,10 @@ int job_id_valid(const char *s, size_t len);
 #define JOB_ID_LEN 16           /* characters of an ID: 'j' and 15 hex digits */
 /* The ID of the job whose keys are kv (its 'params' key names the parameter file). */
 int job_id_of_keys(const struct kvfile *kv, char *id);
+/* The ID of the curve a job lies on: job_id_of_keys without pga_g and pga_gal. Every level
+ * of one record, vehicle and run has it (the grid's, the ladder's and reduce --refine's
+ * alike); a job whose other keys or input files changed has another. */
+int job_curve_id_of_keys(const struct kvfile *kv, char *id);
 void job_release(struct job *job);
 
 /* The longest run a job may ask for (chosen: an hour, over ten times the longest

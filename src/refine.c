@@ -116,7 +116,7 @@ static int add_mid(struct round *r, const char *template, double mid_gal, const 
         char *text = kvfile_format(&job.keys, &len);
         char header[256];
         int hn = snprintf(header, sizeof header,
-                          "# refinement job of campaign %s (reduce --refine, from %s)\n",
+                          REFINE_JOB_HEADER "%s (reduce --refine, from %s)\n",
                           campaign, template);
         char *file = text ? malloc((size_t)hn + len + 1) : NULL;
         if (!file) {

@@ -30,6 +30,9 @@
 #include "spool.h"
 #include "threshold.h"
 
+/* The first line of a refinement job's file (then the campaign's name): plan keeps such
+ * a job while its curve is the campaign's (cmd_plan.c). */
+#define REFINE_JOB_HEADER "# refinement job of campaign "
 #define REFINE_TOL_GAL 0.1
 #define REFINE_MAX_ROUNDS 16
 #define REFINE_SECTIONS 4

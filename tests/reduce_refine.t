@@ -3,8 +3,9 @@
 # max_unloading = 3 pga_g: Q/P 0.20 and dP/P 0.15 are both reached at 0.05 g exactly).
 # Levels 0.015, 0.035, ... 0.095 g bracket the crossing by 19.6 gal; splitting each
 # bracket in 4 takes 4 rounds to 0.077 gal, 3 extra jobs per record and round. Running
-# it again adds no job; 'plan --prune' moves the extra jobs to stale/ and reduce then
-# leaves them out. A curve that is not monotonic (test_bump: max_qp = 0.22 on 0.039 ...
+# it again adds no job; planning the campaign again keeps the extra jobs (they refine
+# its curves: plan --prune called them stale and moved them away), and a campaign
+# without one of the records moves that record's grid and extra jobs to stale/. A curve that is not monotonic (test_bump: max_qp = 0.22 on 0.039 ...
 # 0.045 g, 4 pga_g elsewhere) crosses 0.20 first at 0.039 g: bisection would take the
 # midpoint 0.045 g (0.18, below) and converge on 0.05 g, past the lower crossing; the
 # threshold must be 0.039 g = 38.25 gal.
@@ -39,11 +40,19 @@ check "--refine: peaks.csv has every job" [ "$(($(wc -l <results/r/peaks.csv) - 
 rq reduce r $lim --refine --quiet >again.out 2>&1
 check "--refine again: no new job" grep -q '^refine r: 0 extra jobs' again.out
 
-rq plan --prune jobs/r.campaign >/dev/null 2>&1
-check "plan --prune moves the extra jobs to stale/" [ "$(ls jobs/r/queue/stale | wc -l)" -eq 24 ]
+rq plan jobs/r.campaign >plan.out 2>&1
+check "plan again: the extra jobs stay (none stale)" \
+    sh -c "[ \$(ls jobs/r/queue/stale | wc -l) -eq 0 ] && ! grep -q '^stale' plan.out && [ \$(ls jobs/r/queue/done | wc -l) -eq 34 ]"
+rq reduce r $lim >/dev/null 2>&1
+check "... and reduce keeps their levels: every bracket within 0.1 gal" \
+    awk -v w="$(widths)" 'BEGIN { n = split(w, a, " "); for (i = 1; i <= n; i++) if (a[i] > 0.1) exit 1; exit n == 0 }'
+sed 's/^records = .*/records = sine:5:1/' jobs/r.campaign >r1 && mv r1 jobs/r.campaign
+rq plan jobs/r.campaign >plan.out 2>&1
+check "sine:5:2 left the campaign: its 5 grid and 12 extra jobs move to stale/" \
+    sh -c "[ \$(ls jobs/r/queue/stale | wc -l) -eq 17 ] && grep -l 'sine:5:2' jobs/r/queue/stale/*.job | wc -l | grep -qx 17"
 rq reduce r $lim >stale.out 2>&1
-check "reduce leaves stale results out" grep -q '^24 results of stale jobs' stale.out
-check "... so the brackets are the planned levels again" [ "$(widths)" = "19.6133 " ]
+check "reduce leaves their 17 results out, sine:5:1 refined as before" \
+    sh -c "grep -q '^17 results of stale jobs' stale.out && ! grep -q 'sine:5:2' results/r/peaks.csv"
 
 mkdir bump && cd bump && mkdir jobs
 cat >jobs/b.campaign <<'EOF'

@@ -59,17 +59,17 @@ check "--dry-run exits 0" [ $? -eq 0 ]
 check "--dry-run writes nothing" [ "$(find jobs results | sort | cksum)" = "$before" ]
 check "--dry-run: 4 done" [ "$(grep -c '  done  ' dry.out)" -eq 4 ]
 check "--dry-run: 2 will run (new)" [ "$(grep -c 'will run (new)' dry.out)" -eq 2 ]
-check "--dry-run: 2 stale" [ "$(grep -c '^stale ' dry.out)" -eq 2 ]
+check "--dry-run: 2 stale, that would move" [ "$(grep -c '^stale .*would move to stale/' dry.out)" -eq 2 ]
 rq plan jobs/b.campaign >plan3.out 2>&1
 check "edited plan: 2 new" grep -q "6 jobs: 2 new, 4 already queued (4 done)" plan3.out
-check "edited plan: reports 2 stale jobs" [ "$(grep -c '^stale .*no longer in' plan3.out)" -eq 2 ]
-check "stale jobs are kept without --prune" [ "$(qn b done)" -eq 6 ]
+check "edited plan: reports 2 stale jobs, moved to stale/" [ "$(grep -c '^stale .*moved to stale/.*no longer in' plan3.out)" -eq 2 ]
+check "... so done/ holds the 4 kept" [ "$(qn b done)" -eq 4 ]
 rq status b >status2.out 2>&1
 check "status with jobs left: an ETA from the median job" \
     grep -Eq '^ETA [0-9]+:[0-9]{2} at [0-9]+ workers \(median job [0-9.e-]+ s\), once a runner is started$' status2.out
 check "status: pending 2" grep -Eq '^  pending +2$' status2.out
 rq plan --prune jobs/b.campaign >plan4.out 2>&1
-check "--prune moves them to stale/" [ "$(qn b stale)$(qn b done)" = "24" ]
+check "--prune (the default now) changes nothing more" [ "$(qn b stale)$(qn b done)" = "24" ]
 rq run b -j 2 >/dev/null 2>&1
 check "the new jobs run" [ "$(qn b done)$(qn b pending)" = "60" ]
 
