@@ -388,6 +388,26 @@ static const char *params_path(const struct job *job, char *buf, size_t size)
     return job->params ? job->params : datadir_find("models/crh-2d.params", buf, size);
 }
 
+/* The 2D model is the stationary cross-section under the earthquake (State C, PAPER.md
+ * step 2): a state, a speed or a track seed it does not run would enter the job's ID and
+ * row as if it had (States A and B gave C's numbers: B + C = 2 A in superposition.csv). */
+static int stationary_only(const struct job *job)
+{
+    const struct kvfile *kv = &job->keys;
+    const struct kv_entry *e;
+    if (strcmp(job->state, "C") && (e = kvfile_find(kv, "state")))
+        return error_input(kv->path, e->line, "state %s: model 2d is the stationary train under the "
+                           "earthquake (state C); the running train of states A and B is model 3d",
+                           job->state);
+    if (job->speed_kmh != 0 && (e = kvfile_find(kv, "speed_kmh")))
+        return error_input(kv->path, e->line, "speed_kmh = %g: model 2d is the stationary train "
+                           "(speed 0); a running train is model 3d", job->speed_kmh);
+    if ((e = kvfile_find(kv, "seed")))
+        return error_input(kv->path, e->line, "seed: model 2d has no track irregularity to draw "
+                           "(a stochastic motion takes its seed in its record: stochastic:SITE:SEED)");
+    return RQ_OK;
+}
+
 static int read_keys(struct job *job, struct keys2d *k)
 {
     char params[4200];
@@ -396,7 +416,7 @@ static int read_keys(struct job *job, struct keys2d *k)
     *k = (struct keys2d){.integrator = "cvode", .rtol = 1e-6, .atol = ATOL_DEFAULT_M, .dt_s = 1e-5,
                          .sample_dt_s = 5e-4, .history_dt_s = 5e-3, .tail_s = 0,
                          .max_order = MAX_ORDER_DEFAULT, .sampling = "knots", .opt = {.friction = 1, .dampers = 1}};
-    if ((rc = kvfile_get_string(kv, "integrator", &k->integrator, 0)) < 0)
+    if ((rc = stationary_only(job)) < 0 || (rc = kvfile_get_string(kv, "integrator", &k->integrator, 0)) < 0)
         return rc;
     if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))
         return error_input(kv->path, kvfile_find(kv, "integrator")->line,

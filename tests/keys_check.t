@@ -219,4 +219,16 @@ check "... from the project itself: no such note" sh -c "! grep -q 'relative to 
 mk_campaign fine "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = badinput"
 rq plan jobs/fine.campaign >o 2>e
 check "a valid campaign still plans (badinput is a valid test mode)" [ "$(qn fine pending)" -eq 1 ]
+# the 2D model is the stationary train: states A and B, a speed or a track seed gave State
+# C's numbers under other IDs (B + C = 2 A in superposition.csv); 3D A and B need a speed
+check "model 2d: state B is bad input (exit 2) naming model 3d" \
+    sh -c "'$RQ_BIN' solve model=2d record=sine:5:2 pga_g=0.05 state=B >/dev/null 2>e2; [ \$? -eq 2 ] && grep -q 'state B: model 2d is the stationary train.*model 3d' e2"
+check "... a speed (speed_kmh=300) too" \
+    sh -c "'$RQ_BIN' solve model=2d record=sine:5:2 pga_g=0.05 speed_kmh=300 >/dev/null 2>e2; [ \$? -eq 2 ] && grep -q 'speed_kmh = 300: model 2d' e2"
+check "... and a seed" \
+    sh -c "'$RQ_BIN' solve model=2d record=sine:5:2 pga_g=0.05 seed=3 >/dev/null 2>e2; [ \$? -eq 2 ] && grep -q 'seed: model 2d has no track irregularity' e2"
+check "... a campaign with states = A, B, C on model 2d: plan refuses it at the states line" \
+    plan_refused abc 'name = abc\nmodel = 2d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B, C\nspeeds_kmh = 200\n' "^jobs/abc.campaign:5: .*state A: model 2d"
+check "model 3d: state A at rest (no speed) is bad input" \
+    sh -c "'$RQ_BIN' solve model=3d state=A record=sine:5:2 pga_g=0.05 duration_s=1 >/dev/null 2>e2; [ \$? -eq 2 ] && grep -q 'state A on model 3d is the train running.*speed_kmh > 0' e2"
 done_testing
