@@ -199,6 +199,10 @@ paper-gap: deps
 	$(BUILD)/railquake plan jobs/paper-gap.campaign
 	$(BUILD)/railquake run paper-gap; status=$$?; $(BUILD)/railquake reduce paper-gap && exit $$status
 
+# The campaigns the project ships (make install's; a user's own jobs/*.campaign stays)
+SHIPPED_CAMPAIGNS = demo fragility limitcurve limitcurve3d-0 limitcurve3d-300 paper-gap paper \
+  paper3d sensitivity table6 vertical-ratio vertical vertical3d-0 vertical3d-300 vertical3d-ratio
+
 install: $(BUILD)/railquake
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/railquake \
 	  $(DESTDIR)$(PREFIX)/share/man/man1
@@ -213,7 +217,7 @@ install: $(BUILD)/railquake
 	  $(DESTDIR)$(PREFIX)/share/railquake/models/profiles/
 	# the shipped campaigns alone: jobs/NAME/ holds a local campaign's queue and journal
 	install -d $(DESTDIR)$(PREFIX)/share/railquake/jobs
-	install -m 0644 jobs/*.campaign $(DESTDIR)$(PREFIX)/share/railquake/jobs/
+	install -m 0644 $(SHIPPED_CAMPAIGNS:%=jobs/%.campaign) $(DESTDIR)$(PREFIX)/share/railquake/jobs/
 
 clean:
 	rm -rf build build-asan build-fuzz

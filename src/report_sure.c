@@ -250,6 +250,19 @@ static void crossings_table(FILE *fp, const struct threshold_table *t,
     fputs("</table>\n", fp);
 }
 
+/* A PGA outside the stripes run (r->stripe, ascending) is read off the fitted curve
+ * beyond its data: say so beside it. */
+static void beyond_levels(FILE *fp, const struct fragility_row *r, double pga_gal)
+{
+    if (!r->stripe || r->stripes == 0 || isnan(pga_gal))
+        return;
+    double lo = r->stripe[0].pga_gal, hi = r->stripe[r->stripes - 1].pga_gal;
+    if (pga_gal < lo)
+        fprintf(fp, " (below the lowest level run, %.1f gal: extrapolated)", lo);
+    else if (pga_gal > hi)
+        fprintf(fp, " (above the highest level run, %.1f gal: extrapolated)", hi);
+}
+
 static void group_sentence(FILE *fp, const struct fragility_row *r, double p)
 {
     fputs("<p class=\"verdict\">", fp);
@@ -267,12 +280,13 @@ static void group_sentence(FILE *fp, const struct fragility_row *r, double p)
     }
     fprintf(fp, "Read as a fragility, the PGA at which %g %% of motions reach %s %g is "
                 "<b>%.1f gal</b>", 100 * p, threshold_index_name(r->index), r->limit, r->im_at_p);
+    beyond_levels(fp, r, r->im_at_p);
     if (!isnan(r->im_at_p_lo)) {
-        fputs(" (95 % band ", fp);
+        fputs(" (95 % band from ", fp);
         band_end(fp, "%.1f gal", r->im_at_p_lo, 1);
-        fputs(" \xe2\x80\x93 ", fp);
+        fputs(" to ", fp);
         band_end(fp, "%.1f gal", r->im_at_p_hi, 1);
-        fprintf(fp, " over %d resamples of the motions", r->boot_total);
+        fprintf(fp, ", over %d resamples of the motions", r->boot_total);
         int none = r->boot_kind[FRAGILITY_NONE], all = r->boot_kind[FRAGILITY_ALL];
         if (none)
             fprintf(fp, ", %d of them with no motion reaching at the levels run", none);
@@ -280,13 +294,16 @@ static void group_sentence(FILE *fp, const struct fragility_row *r, double p)
             fprintf(fp, "%s %d with every motion reaching at the lowest", none ? " and" : ", of them", all);
         fputc(')', fp);
     }
-    fprintf(fp, "; the minimum over the %zu motions is %.1f gal; the median is %.1f gal, "
-                "&beta; = %.2f.</p>\n", r->motions, r->min_over_motions, r->fit.theta, r->fit.beta);
+    fprintf(fp, "; the minimum over the %zu motions is %.1f gal; the median is %.1f gal",
+            r->motions, r->min_over_motions, r->fit.theta);
+    beyond_levels(fp, r, r->fit.theta);
+    fprintf(fp, ", &beta; = %.2f.</p>\n", r->fit.beta);
     if (r->motions < 20)
         fprintf(fp, "<p class=\"note\">%zu motions: fewer than the 20 a fragility fit wants; the "
-                    "band is wide and a single motion moves it. <code>make fragility</code> runs "
-                    "the paper's records, the alternates and stochastic motions of two site "
-                    "classes.</p>\n", r->motions);
+                    "band is wide and a single motion moves it, and each limit is fitted on its "
+                    "own, so the fits of two limits may cross (a higher limit reached at a lower "
+                    "PGA). <code>make fragility</code> runs the paper's records, the alternates "
+                    "and stochastic motions of two site classes.</p>\n", r->motions);
 }
 
 static void section_sure(FILE *fp, const struct report_sure_input *in)
@@ -298,9 +315,14 @@ static void section_sure(FILE *fp, const struct report_sure_input *in)
           "as a fragility function: at each PGA level (a stripe) the fraction of motions whose "
           "first crossing lies at or below it, fitted by maximum likelihood to the binomial "
           "counts with a lognormal P = &Phi;(ln(PGA/&theta;)/&beta;) (Baker 2015, Earthquake "
-          "Spectra 31(1)); in PGV and Housner SI each motion is one trial at each level. The "
-          "band is a seeded bootstrap over the motions, each resample at what its stripes say "
-          "(above the levels run where none of its motions reach). All rows in <a href=\"fragility.csv\">fragility.csv</a>.</p>\n", fp);
+          "Spectra 31(1)); in PGV and Housner SI each motion is one trial at each level. ", fp);
+    fputs(f->opt.bootstrap > 0 ? "The band is a seeded bootstrap over the motions, each resample "
+                                 "at what its stripes say (above the levels run where none of its "
+                                 "motions reach). "
+                               : "No bootstrap was asked for (--bootstrap 0): PGA has no band, and "
+                                 "PGV and SI the asymptotic one, which counts each motion's levels "
+                                 "as independent trials and is too narrow. ", fp);
+    fputs("All rows in <a href=\"fragility.csv\">fragility.csv</a>.</p>\n", fp);
     if (f->count == 0) {
         fputs("<p class=\"note\">No State A or C results with a PGA: no fragility.</p>\n", fp);
         return;

@@ -137,12 +137,21 @@ t=$RQ_TMP/tree
 mkdir -p "$t/jobs/demo/queue/pending" "$t/tools"
 for f in Makefile records models man; do ln -s "$RQ_TOP/$f" "$t/$f"; done
 cp "$RQ_TOP"/jobs/*.campaign "$t/jobs/"
+printf 'name = mine\nmodel = 2d\nrecords = sine:5:1\npga_g = 0.01\n' >"$t/jobs/mine-local.campaign"
 echo 'model = test' >"$t/jobs/demo/queue/pending/j0123456789abcde.job"
 echo 'start' >"$t/jobs/demo/journal"
 make -s -C "$t" -o "$b/railquake" install BUILD="$b" DESTDIR="$RQ_TMP/root2" PREFIX=/usr >/dev/null 2>"$err"
 inst=$RQ_TMP/root2/usr/share/railquake/jobs
-check "make install copies the shipped campaigns ($(ls "$RQ_TOP"/jobs/*.campaign | wc -l))" \
-    [ "$(ls "$inst"/*.campaign | wc -l)" -eq "$(ls "$RQ_TOP"/jobs/*.campaign | wc -l)" ]
+shipped=$(sed -n '/^SHIPPED_CAMPAIGNS = /,/[^\\]$/p' "$RQ_TOP/Makefile" | sed 's/^SHIPPED_CAMPAIGNS = //; s/\\$//' | tr -s ' \n' '\n' | grep . | sort)
+installed=$(ls "$inst" | sed 's/\.campaign$//' | sort)
+check "make install copies the shipped campaigns ($(echo "$shipped" | wc -l)), not a local one" \
+    [ "$installed" = "$shipped" ]
+if [ -d "$RQ_TOP/.git" ] && command -v git >/dev/null 2>&1; then
+    check "... the Makefile's list is every campaign the tree tracks" \
+        [ "$(git -C "$RQ_TOP" ls-files 'jobs/*.campaign' | sed 's|^jobs/||; s|\.campaign$||' | sort)" = "$shipped" ]
+else
+    ok "# SKIP not a git checkout"
+fi
 check "  and nothing of a campaign run in the tree (no jobs/demo/)" [ ! -e "$inst/demo" ]
 # ... and of records/ and models/ the shipped kinds alone, as regular files
 t=$RQ_TMP/tree3

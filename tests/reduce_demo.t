@@ -52,4 +52,6 @@ check "fragility.csv: every fitted row's band is a bootstrap over the motions" \
     sh -c "awk -F, 'NR > 1 && \$8 == \"fitted\" { n++; if (\$0 !~ /bootstrap 1000/) bad = 1 } END { exit bad || !n }' frag.csv"
 check "... no finite band ends at its estimate where resamples held no reaching motion" \
     sh -c "awk -F, 'NR > 1 && \$8 == \"fitted\" && /none reaching/ && \$7 == \"pga_gal\" && (\$18 != \"\" && \$18 <= \$13) { bad = 1 } END { exit bad }' frag.csv"
+check "report: a fitted PGA outside the levels run is called extrapolated" \
+    grep -q '(below the lowest level run, [0-9.]* gal: extrapolated)\|(above the highest level run, [0-9.]* gal: extrapolated)' results/demo/report.html
 done_testing
