@@ -516,9 +516,11 @@ static int try_manifest(const char *path, struct reduce_record_info *info)
     copy_key(&kv, "component", info->component, sizeof info->component);
     copy_key(&kv, "paper_slot", info->paper_slot, sizeof info->paper_slot);
     copy_key(&kv, "match", info->match, sizeof info->match);
-    double pga = NAN;
+    double pga = NAN, cut = NAN;
     if (kvfile_get_double(&kv, "paper_pga_gal", &pga, 0) == 0)
         info->paper_pga_gal = pga;
+    if (kvfile_get_double(&kv, "duration_s", &cut, 0) == 0)
+        info->cut_s = cut;
     kvfile_release(&kv);
     info->manifest = 1;
     return 1;
@@ -545,7 +547,7 @@ int reduce_all_synthetic(const struct reduce_set *s)
 void reduce_record_info(const char *key, struct reduce_record_info *info)
 {
     memset(info, 0, sizeof *info);
-    info->paper_pga_gal = NAN;
+    info->paper_pga_gal = info->cut_s = NAN;
     const char *base = strrchr(key, '/');
     base = base ? base + 1 : key;
     size_t len = strlen(base);

@@ -79,6 +79,7 @@ struct reduce_record_info {
     char earthquake[128], station[128], component[64], paper_slot[128];
     char match[32];                 /* exact | close | substitute | other-component | "" */
     double paper_pga_gal;           /* NaN when absent */
+    double cut_s;                   /* the manifest's duration_s (its cut); NaN when none */
 };
 void reduce_record_info(const char *key, struct reduce_record_info *info);
 /* 1 when the record key is an embedded synthetic motion (sine:..., stochastic:...),

@@ -265,14 +265,46 @@ static void section_threshold(FILE *fp, const struct report_input *in)
 
 /* ---- records -------------------------------------------------------------------------- */
 
+/* The window run of record key (peaks.h's motion_s, window) over its rows: "8.0 s (set
+ * by duration_s)", or "varies" when its jobs ran different windows; returns 1 when a
+ * job's duration_s ran another window than the cut cut_s of the record's manifest. */
+static int window_cell(FILE *fp, const struct reduce_set *s, const char *key, double cut_s)
+{
+    const struct peaks *first = NULL;
+    int varies = 0, by_job = 0;
+    for (size_t i = 0; i < s->count; i++) {
+        const struct peaks *p = &s->rows[i].p;
+        if (strcmp(p->record, key) || isnan(p->motion_s))
+            continue;
+        if (!first)
+            first = p;
+        varies |= fabs(p->motion_s - first->motion_s) > 1e-9 || strcmp(p->window, first->window);
+        by_job |= !isnan(cut_s) && !strncmp(p->window, "duration_s", 10) &&
+                  fabs(p->motion_s - cut_s) > 1e-9;
+    }
+    if (!first)
+        fputs("\xe2\x80\x94", fp);
+    else if (varies)
+        fputs("varies by job (peaks.csv: motion_s, window)", fp);
+    else {
+        fprintf(fp, "%.1f s (", first->motion_s);
+        html(fp, !strcmp(first->window, "manifest")     ? "cut by its manifest"
+                 : !strcmp(first->window, "record")     ? "the whole record"
+                 : !strcmp(first->window, "duration_s") ? "set by duration_s"
+                                                        : "set by duration_s from the start_s of its manifest");
+        fputc(')', fp);
+    }
+    return by_job;
+}
+
 static void section_records(FILE *fp, const struct report_input *in)
 {
     const struct reduce_set *s = in->set;
     fputs("<h2 id=\"records\">Records</h2>\n<table class=\"text\"><tr><th>record key</th><th>name</th>"
           "<th>earthquake</th><th>station</th><th>component</th><th>paper slot</th>"
-          "<th>paper PGA (gal)</th><th>match</th></tr>\n", fp);
+          "<th>paper PGA (gal)</th><th>match</th><th>window run</th></tr>\n", fp);
     char subs[1024] = "";
-    size_t nsubs = 0, nrec = 0;
+    size_t nsubs = 0, nrec = 0, cut_by_job = 0;
     for (size_t i = 0; i < s->count; i++) {
         const char *key = s->rows[i].p.record;
         if (!key[0] || (i > 0 && !strcmp(key, s->rows[i - 1].p.record)))
@@ -299,6 +331,8 @@ static void section_records(FILE *fp, const struct report_input *in)
             fprintf(fp, "%.1f", info.paper_pga_gal);
         fputs("</td><td>", fp);
         html(fp, info.manifest ? (info.match[0] ? info.match : "(not given)") : "no manifest");
+        fputs("</td><td>", fp);
+        cut_by_job += window_cell(fp, s, key, info.cut_s);
         fputs("</td></tr>\n", fp);
         if (!strcmp(info.match, "substitute") || !strcmp(info.match, "other-component")) {
             size_t used = strlen(subs);
@@ -322,7 +356,12 @@ static void section_records(FILE *fp, const struct report_input *in)
     }
     fputs(" Match: <i>exact</i> the paper's record, <i>close</i> probably it (small PGA "
           "difference), <i>substitute</i> another record in the paper's slot, "
-          "<i>other-component</i> the paper's event and station, another component.</p>\n", fp);
+          "<i>other-component</i> the paper's event and station, another component.", fp);
+    if (cut_by_job)
+        fprintf(fp, " <b>%zu record%s run over the campaign's own window</b> (duration_s), not "
+                    "the cut of its manifest (for the paper's records, the paper's 30 s): the "
+                    "thresholds are for that window.", cut_by_job, cut_by_job == 1 ? "" : "s");
+    fputs("</p>\n", fp);
 }
 
 /* ---- thresholds per record ------------------------------------------------------------ */

@@ -102,4 +102,14 @@ else
     ok "# SKIP Chi-Chi: ../shared/records not found"
     ok "# SKIP Chi-Chi: ../shared/records not found"
 fi
+# the report names the window each record ran: a campaign's duration_s over a manifest's
+# own cut is said in bold (a threshold set beside the paper's 30 s ones without a word)
+printf 'file = w.dat\nunits = g\nduration_s = 5\n' >win.rec
+mkdir -p jobs
+printf 'name = win\nmodel = 2d\nrecords = win.rec, whole.rec\npga_g = 0.02, 0.04\nduration_s = 3\n' >jobs/win.campaign
+rq plan jobs/win.campaign >/dev/null 2>&1 && rq run win --quiet >/dev/null 2>&1 && rq reduce win >/dev/null 2>&1
+check "report: each record's window run, 3.0 s (set by duration_s)" \
+    sh -c "[ \$(grep -o '<td>3.0 s (set by duration_s)</td>' results/win/report.html | wc -l) -eq 2 ]"
+check "... and the one with a manifest cut of its own named as run over the campaign's window" \
+    grep -q '<b>1 record run over the campaign.s own window</b>' results/win/report.html
 done_testing
