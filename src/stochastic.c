@@ -1,6 +1,7 @@
 /* stochastic.c — Clough–Penzien filtered white noise with a Jennings envelope
  * (model, determinism and ownership in stochastic.h). */
 #include "stochastic.h"
+#include "datadir.h"
 #include "error.h"
 #include "kvfile.h"
 #include "rng.h"
@@ -212,6 +213,17 @@ int stochastic_load(struct record *r, const char *spec, const char *search_path,
         size_t used = strlen(tried);
         snprintf(tried + used, sizeof tried - used, ", %s", path);
         p += len + (c ? 1 : 0);
+    }
+    if (!is_file(path) && site_name[0] != '/') {
+        /* the shipped sites beside the program (datadir.h), as the models' files: the
+         * installed demo campaign runs from any directory */
+        char beside[4096];
+        const char *b = datadir_find(site_name, beside, sizeof beside);
+        if (b != site_name) {
+            snprintf(path, sizeof path, "%s", b);
+            size_t used = strlen(tried);
+            snprintf(tried + used, sizeof tried - used, ", %s", path);
+        }
     }
     if (!is_file(path))
         return strcmp(from_file, "command line") && from_line != RQ_LINE_COMMAND_LINE

@@ -131,6 +131,10 @@ check "  and the binary" [ -x "$RQ_TMP/root/usr/bin/railquake" ]
     --reproducible --out "$RQ_TMP/i.csv" 2>"$err"
 check "the installed program solves from anywhere (PREFIX/share/railquake/models)" \
     cmp -s "$RQ_TMP/x.csv" "$RQ_TMP/i.csv"
+mkdir -p "$RQ_TMP/elsewhere"
+(cd "$RQ_TMP/elsewhere" && "$RQ_TMP/root/usr/bin/railquake" solve model=2d pga_g=0.05 duration_s=1 \
+    record=stochastic:records/medium-soil.site:1 >/dev/null 2>"$err")
+check "... and the demo's stochastic site from anywhere (PREFIX/share/railquake/records)" [ $? -eq 0 ]
 
 # install takes the shipped campaigns, not a local campaign's queue and journal beside them
 t=$RQ_TMP/tree
