@@ -334,10 +334,14 @@ static int reduce_option(const struct cli *c, int opt, const char *arg, struct r
         return RQ_OK;
     }
     case OPT_AT_PROBABILITY:
-        rc = cli_number(c, opt, arg, 0, 1, &ro->frag.probability);
-        if (rc == RQ_OK && !(ro->frag.probability > 0 && ro->frag.probability < 1))
-            rc = cli_error(c, "--at-probability: '%s' is not a number in (0, 1)", arg);
-        return rc;
+    {   /* one message for a word and for every value outside the open interval */
+        char *end;
+        ro->frag.probability = strtod(arg, &end);
+        if (end == arg || *end || !(ro->frag.probability > 0 && ro->frag.probability < 1))
+            return cli_error(c, "--at-probability '%s': needs a probability in (0, 1), e.g. 0.05 "
+                             "for 5 %%", arg);
+        return RQ_OK;
+    }
     case OPT_BOOTSTRAP:
         rc = cli_integer(c, opt, arg, 0, 1000000, &n);
         ro->frag.bootstrap = (int)n;
