@@ -382,9 +382,13 @@ int cmd_reduce(int argc, char **argv)
     struct reduce_options ro;
     struct reduce_paths paths;
     char target[PROJECT_PATH_MAX];
-    int rc = parse_args(argc, argv, &ro);
+    char before[PROJECT_PATH_MAX], after[PROJECT_PATH_MAX];
+    int rc = parse_args(argc, argv, &ro), here = getcwd(before, sizeof before) != NULL;
     if (rc == RQ_OK)
         rc = project_enter_queue(ro.target, target, sizeof target);
+    /* the paths it prints are the project's: say where that is when it is not here */
+    if (rc == RQ_OK && here && getcwd(after, sizeof after) && strcmp(before, after))
+        printf("reduce: in the project %s (the paths below are relative to it)\n", after);
     if (rc == RQ_OK)
         rc = resolve(target, &paths);
     if (rc != RQ_OK)

@@ -32,6 +32,7 @@ check "plan /abs/demo.campaign from elsewhere: nothing new" grep -q "0 new, 2 al
 check "... and no queue made here" [ ! -e jobs ]
 rq reduce "$P/jobs/demo" >o 2>e
 check "reduce /abs/jobs/demo from elsewhere reads the project's results" [ -s "$P/results/demo/peaks.csv" ]
+check "... and says the paths it prints are the project's" grep -q "^reduce: in the project .* (the paths below are relative to it)" o
 check "... and writes nothing here" [ ! -e results ]
 check "the results are the same bytes as before" diff -r "$RQ_TMP/results-before" "$P/results/demo/jobs"
 
