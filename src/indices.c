@@ -123,7 +123,8 @@ void indices_fill_peaks(const struct indices *ix, struct peaks *out)
         }
         if (iw->max_lift > best_lift) {
             best_lift = iw->max_lift;
-            out->t_max_lift_s = iw->t_max_lift;
+            /* no time of a lift that never happened (an empty cell, not t = 0) */
+            out->t_max_lift_s = iw->max_lift > 0 ? iw->t_max_lift : NAN;
         }
         if (iw->max_rel_lat > best_rel) {
             best_rel = iw->max_rel_lat;

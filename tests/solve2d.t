@@ -15,6 +15,8 @@ check "solve sine:5:2 at 0.05 g exits 0" test $? -eq 0
 qp=$(col max_qp "$out")
 check "max_qp is a finite number ($qp)" awk -v v="$qp" 'BEGIN { exit !(v + 0 > 0.005 && v + 0 < 1.2) }'
 check "status ok" test "$(col status "$out")" = ok
+check "no wheel lifted: max_lift_mm 0 and no time of it (an empty cell, not t = 0)" \
+    test "$(col max_lift_mm "$out"),$(col t_max_lift_s "$out")" = "0,"
 p=$(col static_p_kn "$out")
 # crh-2d: (15030 + 3890 + 2 x 1755) kg x g / 4 wheels
 check "static wheel load is a quarter of the weight ($p kN)" \
