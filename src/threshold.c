@@ -359,6 +359,7 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
     memset(g, 0, sizeof *g);
     const struct threshold_row *best = NULL, *untested = NULL, *unrun = NULL;
     double min_pgv = NAN, min_si = NAN, top = NAN;
+    size_t most_levels = 0;
     int any_data = 0, incomplete = 0;
     for (size_t i = first; i < last; i++) {
         const struct threshold_row *r = &t->rows[i];
@@ -375,6 +376,8 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
         }
         if (!isnan(r->c.max_level_gal))
             top = isnan(top) ? r->c.max_level_gal : fmax(top, r->c.max_level_gal);
+        if (r->c.levels > most_levels)
+            most_levels = r->c.levels;
         if (!is_bound(r->c.status))
             continue;
         if (!best || r->c.pga_gal < best->c.pga_gal)
@@ -397,6 +400,7 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
         threshold_cross(NULL, 0, limit, &g->c);
         g->c.status = incomplete ? THRESHOLD_INCOMPLETE : any_data ? THRESHOLD_NOT_REACHED : THRESHOLD_NO_DATA;
         g->c.max_level_gal = top;
+        g->c.levels = most_levels;      /* the most any record ran (was 0) */
         if (any_data)
             snprintf(g->note, sizeof g->note, "no record reaches %g up to %.4g gal%s", limit, top,
                      incomplete ? "; levels of some failed or are not done" : "");

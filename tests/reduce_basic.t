@@ -132,5 +132,7 @@ check "... the warning threshold's row names it as one that may govern" \
     grep -q '^governing,2d,,.*,max_qp,0.2,reached,.*records/other.rec may govern: none of its 1 level has a result' thr2.csv
 check "... and so does the summary line" \
     grep -q '^warning threshold (State C, Q/P 0.20): .* gal = .* g, governed by .* (records/other.rec may govern' reduce.out
+check "a governing row not reached counts the levels run (the most of any record, not 0)" \
+    sh -c "awk -F, '\$1 == \"governing\" && \$7 == \"not reached\" { n++; if (\$15 < 2) bad = 1 } END { exit bad || !n }' thr2.csv"
 rm -r jobs/demo/queue/failed
 done_testing
