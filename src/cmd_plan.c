@@ -2,8 +2,7 @@
  * jobs/NAME/queue/pending/. Idempotent: a job already in the queue (any state) is left
  * alone, so re-planning an edited campaign adds only the new jobs; jobs in the queue
  * on none of the grid's curves (a key, parameter file or record changed: report_stale)
- * are stale and move to stale/ (--keep-stale: reported only), the levels the ladder and
- * reduce --refine added stay. --dry-run writes nothing and says, per job, whether it is
+ * are stale and move to stale/; the levels the ladder and reduce --refine added stay. --dry-run writes nothing and says, per job, whether it is
  * done or why it will run.
  * Order: every job of the grid is expanded and its ID computed (its parameter file
  * read) before anything is created, so a bad campaign leaves no directory behind; the
@@ -34,7 +33,7 @@
 #include <unistd.h>
 
 static const char plan_usage[] =
-    "usage: railquake plan CAMPAIGN.campaign [-n|--dry-run] [--keep-stale]\n"
+    "usage: railquake plan CAMPAIGN.campaign [-n|--dry-run]\n"
     "\n"
     "Expands the campaign's grid into jobs/NAME/queue/pending/ID.job (ID: a hash of the\n"
     "job's keys, its parameter file's content and the solver version).\n"
@@ -44,8 +43,6 @@ static const char plan_usage[] =
     "record changed; not the levels its ladder or reduce --refine added) move to stale/:\n"
     "their results stay, reduce leaves them out, and a plan that takes them back revives\n"
     "them.\n"
-    "  --keep-stale   leave them where they are (reduce then reads their results too)\n"
-    "  --prune        the default (accepted for scripts)\n"
     "Exit: 0 ok, 1 I/O error or a runner holds the campaign, 2 bad campaign file.\n";
 
 struct plan {
@@ -201,6 +198,8 @@ static const char *dry_reason(struct plan *p, const char *id, char *buf, size_t 
 {
     int where = p->have_queue ? queue_where(&p->q, id) : -1;
     const struct journal_job *jj = p->have_queue ? journal_find(&p->js, id) : NULL;
+    if (where == QUEUE_STALE && jj && jj->done && queue_has_result(&p->q, id))
+        return "done (back from stale/)";
     if (where < 0 || where == QUEUE_STALE)
         return "will run (new)";
     if (where == QUEUE_DONE)
@@ -234,6 +233,7 @@ static int revive(struct plan *p, const char *id)
         rc = queue_job_move(&p->q, &j, done ? QUEUE_DONE : QUEUE_PENDING);
     queue_job_unlock(&j);
     p->n_revived++;
+    p->n_done += (size_t)done;
     return rc;
 }
 
@@ -412,28 +412,53 @@ static int is_refinement(struct plan *p, enum queue_state st, const char *id, in
     return rc == RQ_ERR_INPUT ? RQ_OK : rc;   /* a job file unread is not the campaign's */
 }
 
+/* Refinement jobs in stale/ on a curve the campaign has again (it went back to an
+ * earlier grid) return with it, as its grid and ladder jobs do; else the next --refine
+ * stopped at them. */
+static int revive_refinements(struct plan *p, int dry_run)
+{
+    struct queue_ids ids;
+    int rc = queue_list(&p->q, QUEUE_STALE, &ids), on = 0;
+    if (rc < 0)
+        return rc;
+    size_t revived = p->n_revived, done = p->n_done, back = 0;
+    for (size_t i = 0; i < ids.count && rc == RQ_OK; i++)
+        if ((rc = is_refinement(p, QUEUE_STALE, ids.id[i], &on)) == RQ_OK && on) {
+            back++;
+            if (!dry_run)
+                rc = revive(p, ids.id[i]);
+        }
+    queue_ids_release(&ids);
+    p->n_revived = revived;     /* not the grid's: counted apart */
+    p->n_done = done;
+    if (back)
+        printf("%zu refinement job%s (reduce --refine) of the campaign's curves %s from stale/\n",
+               back, back == 1 ? "" : "s", dry_run ? "would come back" : "back");
+    return rc;
+}
+
 /* Jobs in the queue that are no longer the campaign's (neither the grid's, the ladder's
  * nor a refinement of a curve it still has: a key, a level, a parameter file or a record
- * changed) move to stale/ (keep: stay where they are), so
- * that reduce never reads their results beside the new ones; their results stay, and
- * a later plan that takes them back revives them. Running jobs stay (the next plan). */
-static int report_stale(struct plan *p, int dry_run, int keep)
+ * changed) move to stale/, so that reduce never reads their results beside the new ones
+ * (keeping them there was plan's default before 0.4: an edited duration_s put the old
+ * runs' numbers in the curves); their results stay, and a later plan that takes them back
+ * revives them. Running jobs stay (the next plan moves them). */
+static int report_stale(struct plan *p, int dry_run)
 {
-    size_t n_stale = 0;
     static const enum queue_state states[] = {QUEUE_PENDING, QUEUE_RUNNING, QUEUE_DONE, QUEUE_FAILED};
-    for (size_t s = 0; s < sizeof states / sizeof states[0]; s++) {
+    int rc = revive_refinements(p, dry_run);
+    for (size_t s = 0; s < sizeof states / sizeof states[0] && rc == RQ_OK; s++) {
         struct queue_ids ids;
-        int rc = queue_list(&p->q, states[s], &ids), on = 0;
-        if (rc < 0)
+        int on = 0;
+        if ((rc = queue_list(&p->q, states[s], &ids)) < 0)
             return rc;
         for (size_t i = 0; i < ids.count && rc == RQ_OK; i++) {
             if (bsearch(ids.id[i], p->ids, p->n_ids, sizeof p->ids[0], cmp_id))
                 continue;
             if ((rc = is_refinement(p, states[s], ids.id[i], &on)) < 0 || on)
                 continue;
-            n_stale++;
             int moved = 0;
-            if (!keep && !dry_run && states[s] != QUEUE_RUNNING) {
+            if (!dry_run && states[s] != QUEUE_RUNNING) {
                 struct queue_job j;
                 if (queue_job_lock(&p->q, ids.id[i], &j) == 0) {
                     moved = j.state == (int)states[s] && queue_job_move(&p->q, &j, QUEUE_STALE) == 0;
@@ -441,17 +466,12 @@ static int report_stale(struct plan *p, int dry_run, int keep)
                 }
             }
             printf("stale %s (%s%s): no longer in %s\n", ids.id[i], queue_state_names[states[s]],
-                   moved ? ", moved to stale/" : dry_run && !keep ? ", would move to stale/" : "",
-                   p->c.path);
+                   moved ? ", moved to stale/" : dry_run ? ", would move to stale/" : ", running: the "
+                   "next plan moves it", p->c.path);
         }
         queue_ids_release(&ids);
-        if (rc < 0)
-            return rc;
     }
-    if (n_stale && keep)
-        printf("%zu stale job%s kept (--keep-stale): reduce reads their results with the "
-               "campaign's\n", n_stale, n_stale == 1 ? "" : "s");
-    return RQ_OK;
+    return rc;
 }
 
 static size_t count_queued(const struct ladder_plan *l)
@@ -497,7 +517,7 @@ static int plan_ladder(struct plan *p, int dry_run)
     return rc;
 }
 
-static int plan_run(struct plan *p, const char *path, int dry_run, int keep)
+static int plan_run(struct plan *p, const char *path, int dry_run)
 {
     char jpath[QUEUE_PATH_MAX];
     int rc = campaign_load(&p->c, path);
@@ -532,7 +552,7 @@ static int plan_run(struct plan *p, const char *path, int dry_run, int keep)
     if (rc < 0 || (rc = plan_ladder(p, dry_run)) < 0)
         return rc;
     qsort(p->ids, p->n_ids, sizeof p->ids[0], cmp_id);
-    if (p->have_queue && (rc = report_stale(p, dry_run, keep)) < 0)
+    if (p->have_queue && (rc = report_stale(p, dry_run)) < 0)
         return rc;
     if (!dry_run)
         printf("plan %s: %zu jobs: %zu new, %zu already queued (%zu done)%s -> %s/queue/pending/\n",
@@ -550,23 +570,21 @@ static int plan_run(struct plan *p, const char *path, int dry_run, int keep)
     return RQ_OK;
 }
 
-enum { OPT_PRUNE = CLI_LONG, OPT_KEEP_STALE };
+enum { OPT_PRUNE = CLI_LONG };
 
 static const struct cli_option plan_options[] = {
-    {"dry-run", 'n', NULL}, {"prune", OPT_PRUNE, NULL}, {"keep-stale", OPT_KEEP_STALE, NULL}, {0}};
+    {"dry-run", 'n', NULL}, {"prune", OPT_PRUNE, NULL}, {0}};
 
 int cmd_plan(int argc, char **argv)
 {
     const char *arg;
-    int dry_run = 0, keep = 0, opt;
+    int dry_run = 0, opt;
     struct cli c;
     cli_init(&c, "plan", plan_usage, plan_options, argc, argv);
     while ((opt = cli_next(&c, &arg)) > CLI_HELP) {
         if (opt == 'n')
             dry_run = 1;
-        else if (opt == OPT_KEEP_STALE)
-            keep = 1;
-        /* --prune: what plan does by default since 0.3 (kept for scripts) */
+        /* --prune: what plan does since 0.4 (accepted for scripts) */
     }
     int rc = cli_finish(&c, opt, 1, 1, "campaign file");
     if (rc != RQ_OK)
@@ -580,7 +598,7 @@ int cmd_plan(int argc, char **argv)
     if (rc == RQ_OK)
         textfile_hold_writes();   /* what the campaign derives stays in memory until checked */
     if (rc == RQ_OK)
-        rc = plan_run(&p, path, dry_run, keep);
+        rc = plan_run(&p, path, dry_run);
     /* plan works in the campaign's project: the FILE:LINE of its messages is there */
     if (rc == RQ_ERR_INPUT && moved)
         fprintf(stderr, "railquake: note: the file names above are relative to the project directory %s\n",

@@ -154,8 +154,10 @@ static void warning_sentence(FILE *fp, const struct threshold_row *g, int severa
         fprintf(fp, "not reached by any record up to %.1f gal.", g->c.max_level_gal);
         break;
     case THRESHOLD_INCOMPLETE:
-        fprintf(fp, "not known: no record reaches it up to %.1f gal, and levels above that "
-                "failed or are not done (<code>railquake status</code>).", g->c.max_level_gal);
+        /* the note says which: a record without any result, or levels above the top */
+        fprintf(fp, "not known: no record with results reaches it up to %.1f gal, and some "
+                "levels failed or are not done (<code>railquake status</code>).",
+                g->c.max_level_gal);
         break;
     case THRESHOLD_NO_DATA:
         fputs("no State C result with a value of max Q/P.", fp);

@@ -334,6 +334,7 @@ static int add_missing_curves(struct threshold_table *t, const struct reduce_set
                 row.index = lim->ix[b];
                 row.limit = limits[k];
                 threshold_cross(NULL, 0, limits[k], &row.c);
+                row.c.status = THRESHOLD_INCOMPLETE;    /* it may cross at any level */
                 row.c.missing_above = levels;
                 snprintf(row.note, sizeof row.note, "all %zu level%s failed or not done", levels,
                          levels == 1 ? "" : "s");
@@ -368,12 +369,12 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
         g->model = r->model;
         g->params = r->params;
         g->options = r->options;
+        if (r->c.status == THRESHOLD_INCOMPLETE && r->c.levels == 0) {
+            unrun = r;      /* add_missing_curves: no level of it has a result */
+            continue;
+        }
         any_data |= r->c.status != THRESHOLD_NO_DATA;
         incomplete |= r->c.status == THRESHOLD_INCOMPLETE;
-        if (r->c.status == THRESHOLD_NO_DATA && r->c.missing_above > 0) {
-            unrun = r;      /* add_missing_curves: no level of it has a result */
-            incomplete = 1;
-        }
         if (!isnan(r->c.max_level_gal))
             top = isnan(top) ? r->c.max_level_gal : fmax(top, r->c.max_level_gal);
         if (r->c.levels > most_levels)
@@ -398,10 +399,17 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
     if (!best) {
         g->record = "";
         threshold_cross(NULL, 0, limit, &g->c);
-        g->c.status = incomplete ? THRESHOLD_INCOMPLETE : any_data ? THRESHOLD_NOT_REACHED : THRESHOLD_NO_DATA;
+        /* an index no record defines (the 2 m mean at rest) stays no data, results or not */
+        g->c.status = !any_data ? THRESHOLD_NO_DATA
+                      : incomplete || unrun ? THRESHOLD_INCOMPLETE : THRESHOLD_NOT_REACHED;
         g->c.max_level_gal = top;
         g->c.levels = most_levels;      /* the most any record ran (was 0) */
-        if (any_data)
+        if (unrun && any_data)
+            snprintf(g->note, sizeof g->note, "%.80s may govern: none of its %zu level%s has a "
+                     "result (failed or not done); no other record reaches %.3g up to %.4g gal",
+                     unrun->record, unrun->c.missing_above, unrun->c.missing_above == 1 ? "" : "s",
+                     limit, top);
+        else if (any_data)
             snprintf(g->note, sizeof g->note, "no record reaches %g up to %.4g gal%s", limit, top,
                      incomplete ? "; levels of some failed or are not done" : "");
         return;

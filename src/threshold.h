@@ -121,7 +121,7 @@ struct threshold_row {
     double limit;
     struct threshold_crossing c;
     const char *pgv_record, *si_record;  /* governing: records giving the min PGV, SI */
-    char note[200];
+    char note[320];
 };
 
 struct threshold_table {

@@ -126,8 +126,8 @@ check "... its 0.20, reached at 90 gal, stays reached" \
 check "... the report says incomplete" grep -q 'incomplete' "$out/report.html"
 # a record whose every level failed keeps its rows (it was dropped, and the minimum over
 # the others read as the warning threshold, with no word of it)
-check "other.rec, whose one level failed: a record row, no data, saying why" \
-    grep -q '^record,2d,,records/other.rec,max_qp,0.2,no data,.*all 1 level failed or not done' thr2.csv
+check "other.rec, whose one level failed: a record row, incomplete, saying why" \
+    grep -q '^record,2d,,records/other.rec,max_qp,0.2,incomplete,.*all 1 level failed or not done' thr2.csv
 check "... the warning threshold's row names it as one that may govern" \
     grep -q '^governing,2d,,.*,max_qp,0.2,reached,.*records/other.rec may govern: none of its 1 level has a result' thr2.csv
 check "... and so does the summary line" \

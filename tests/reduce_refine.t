@@ -53,6 +53,15 @@ check "sine:5:2 left the campaign: its 5 grid and 12 extra jobs move to stale/" 
 rq reduce r $lim >stale.out 2>&1
 check "reduce leaves their 17 results out, sine:5:1 refined as before" \
     sh -c "grep -q '^17 results of stale jobs' stale.out && ! grep -q 'sine:5:2' results/r/peaks.csv"
+sed 's/^records = .*/records = sine:5:1, sine:5:2/' jobs/r.campaign >r1 && mv r1 jobs/r.campaign
+rq plan --dry-run jobs/r.campaign >dry.out 2>&1
+check "back to both records: --dry-run says the 5 grid jobs are done, back from stale/" \
+    [ "$(grep -c 'done (back from stale/)' dry.out)" -eq 5 ]
+rq plan jobs/r.campaign >plan.out 2>&1
+check "... plan revives them and the 12 refinement jobs of sine:5:2 (they stayed in stale/)" \
+    sh -c "[ \$(ls jobs/r/queue/stale | wc -l) -eq 0 ] && grep -q '^12 refinement jobs .* back from stale/' plan.out && grep -q '10 already queued (10 done), some back from stale/' plan.out"
+rq reduce r $lim --refine -j 2 --quiet >again2.out 2>&1
+check "... so --refine again adds nothing (it stopped at them in stale/)" grep -q '^refine r: 0 extra jobs' again2.out
 
 mkdir bump && cd bump && mkdir jobs
 cat >jobs/b.campaign <<'EOF'

@@ -2,8 +2,8 @@
 # A campaign planned again after one of its inputs changed (here the params file: a
 # heavier car body) gives its jobs new IDs; plan moves the old jobs to stale/ (their
 # results stay in results/NAME/jobs) and reduce leaves their results out, so the two are
-# never mixed in one curve. With plan --keep-stale the old jobs stay; reduce then
-# refuses the mixture (exit 2, naming both IDs and the way out).
+# never mixed in one curve; a replaced job back in done/ by hand makes reduce refuse the
+# two (exit 2, naming both IDs and the way out).
 . tests/lib.sh
 cd "$RQ_TMP" || exit 1
 mkdir jobs tmp models
@@ -34,15 +34,18 @@ check "planned again after the params changed: 4 results" [ "$(ls results/s/jobs
 rq reduce s >reduce.out 2>reduce.err
 check "reduce: exit 0" [ $? -eq 0 ]
 check "... with the new results alone (header + 2 rows)" [ "$(wc -l <results/s/peaks.csv)" -eq 3 ]
-# the old behaviour on request: --keep-stale leaves the replaced jobs in done/
+# the guard behind it: a replaced job put back in done/ by hand (plan moved it to
+# stale/) is one job twice; reduce refuses the two (exit 2) rather than mix them
 sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15800/' "$RQ_TOP/models/crh-2d.params" >models/crh-2d.params
-rq plan --keep-stale jobs/s.campaign >keep.out 2>&1
-check "plan --keep-stale: the replaced jobs stay, reported" \
-    sh -c "[ \$(ls jobs/s/queue/stale | wc -l) -eq 2 ] && grep -q '2 stale jobs kept (--keep-stale)' keep.out"
-rq run s --quiet >/dev/null 2>&1
+rq plan jobs/s.campaign >/dev/null 2>&1 && rq run s --quiet >/dev/null 2>&1
+old=$(ls -t jobs/s/queue/stale | head -n 1)
+mv "jobs/s/queue/stale/$old" jobs/s/queue/done/
 rq reduce s >reduce.out 2>reduce.err
-check "... then reduce refuses the mixture (exit 2)" [ $? -eq 2 ]
+check "a replaced job back in done/ by hand: reduce refuses the mixture (exit 2)" [ $? -eq 2 ]
 check "... naming both jobs and 'railquake plan'" grep -q "results j[0-9a-f]* and j[0-9a-f]* are the same job.*'railquake plan'" reduce.err
+rq plan --keep-stale jobs/s.campaign >/dev/null 2>&1
+check "plan --keep-stale is no option (the old default mixed the runs)" [ $? -eq 2 ]
+rq plan jobs/s.campaign >/dev/null 2>&1
 # a key of the grid changed (duration_s 3 -> 2 s): the old jobs are not the campaign's
 # any more; reduce read their results beside the new ones, in the same curves, and the
 # threshold came from the old run
