@@ -431,8 +431,8 @@ int reduce_check_unique(const struct reduce_set *s, const char *jobs_dir)
         const struct reduce_row *a = &s->rows[i - 1], *b = &s->rows[i];
         if (same_job(a, b))
             return error_input(jobs_dir, 0, "results %s and %s are the same job (%s, %s, %g g%s%s) "
-                               "planned from inputs that changed between two plans ('plan --keep-stale' "
-                               "kept the older one): 'railquake plan' moves it to stale/",
+                               "planned from inputs that changed between two plans (the older one put back "
+                               "in done/): 'railquake plan' moves it to stale/",
                                a->p.job_id, b->p.job_id, a->p.record, a->params[0] ? a->params : "default params",
                                a->p.pga_g, a->options[0] ? ", " : "", a->options);
     }
