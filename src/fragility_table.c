@@ -297,6 +297,7 @@ static int fit_limit(struct fragility_table *t, struct group *g, enum threshold_
 {
     const struct reduce_row *first = g->m[0].rows[0];
     double min_im[FRAGILITY_NIM] = {NAN, NAN, NAN};
+    int min_at_lowest[FRAGILITY_NIM] = {0, 0, 0};
     size_t reached = 0;
     for (size_t r = 0; r < g->nm; r++) {
         struct motion *m = &g->m[r];
@@ -305,8 +306,10 @@ static int fit_limit(struct fragility_table *t, struct group *g, enum threshold_
             reached++;
             double v[FRAGILITY_NIM] = {m->c.pga_gal, m->c.pgv_cm_s, m->c.si_cm};
             for (int k = 0; k < FRAGILITY_NIM; k++)
-                if (!isnan(v[k]) && (isnan(min_im[k]) || v[k] < min_im[k]))
+                if (!isnan(v[k]) && (isnan(min_im[k]) || v[k] < min_im[k])) {
                     min_im[k] = v[k];
+                    min_at_lowest[k] = m->c.status == THRESHOLD_AT_LOWEST;
+                }
         }
         for (size_t j = 0; j < g->ns; j++)
             g->out[r * g->ns + j] = outcome(m, g->stripe[j]);
@@ -338,6 +341,7 @@ static int fit_limit(struct fragility_table *t, struct group *g, enum threshold_
         row.stripes = complete;
         row.reached = reached;
         row.min_over_motions = min_im[im];
+        row.min_at_lowest = min_at_lowest[im];
         row.theta_lo = row.theta_hi = row.beta_lo = row.beta_hi = NAN;
         row.im_at_p_lo = row.im_at_p_hi = NAN;
         size_t n = im_points(g, (enum fragility_im)im, NULL, g->pts);

@@ -72,6 +72,7 @@ struct fragility_row {
     int boot_total;                 /* PGA: resamples drawn */
     int boot_kind[FRAGILITY_LIMIT_KINDS];   /* of them, what each said (fragility_limits) */
     double min_over_motions;        /* lowest first crossing (IM unit); NaN if none */
+    int min_at_lowest;              /* ... over the limit at its lowest level: at most that */
     size_t reached;                 /* motions that reach the limit */
     struct fragility_stripe *stripe;/* PGA rows: the stripe counts (owned) */
 };

@@ -195,7 +195,7 @@ static void fit_row(FILE *fp, const struct fragility_row *r, const char *first_c
     band_cell(fp, fmt, r->fit.theta, r->theta_lo, r->theta_hi, 1);
     band_cell(fp, "%.3f", r->fit.beta, r->beta_lo, r->beta_hi, 0);
     band_cell(fp, fmt, r->im_at_p, r->im_at_p_lo, r->im_at_p_hi, 1);
-    fputs("<td>", fp);
+    fputs(r->min_at_lowest ? "<td>\xe2\x89\xa4 " : "<td>", fp);   /* at most: over at its lowest level */
     report_put_number(fp, fmt, r->min_over_motions);
     fprintf(fp, "</td><td>%s</td></tr>\n",
             r->boot_total ? "bootstrap" : r->im == FRAGILITY_PGA || r->fit.status != FRAGILITY_OK ? "none" : "asymptotic");
@@ -274,8 +274,8 @@ static void group_sentence(FILE *fp, const struct fragility_row *r, double p)
     }
     if (r->fit.status != FRAGILITY_OK) {
         fprintf(fp, "No fragility could be fitted (%zu motion%s, %zu reaching): the threshold is "
-                    "the minimum over the motions alone, %.1f gal.</p>\n", r->motions, s, r->reached,
-                r->min_over_motions);
+                    "the minimum over the motions alone, %s%.1f gal.</p>\n", r->motions, s, r->reached,
+                r->min_at_lowest ? "at most " : "", r->min_over_motions);
         return;
     }
     fprintf(fp, "Read as a fragility, the PGA at which %g %% of motions reach %s %g is "
@@ -291,11 +291,12 @@ static void group_sentence(FILE *fp, const struct fragility_row *r, double p)
         if (none)
             fprintf(fp, ", %d of them with no motion reaching at the levels run", none);
         if (all)
-            fprintf(fp, "%s %d with every motion reaching at the lowest", none ? " and" : ", of them", all);
+            fprintf(fp, none ? " and %d with every motion reaching at the lowest level"
+                             : ", %d of them with every motion reaching at the lowest level", all);
         fputc(')', fp);
     }
-    fprintf(fp, "; the minimum over the %zu motions is %.1f gal; the median is %.1f gal",
-            r->motions, r->min_over_motions, r->fit.theta);
+    fprintf(fp, "; the minimum over the %zu motions is %s%.1f gal; the median is %.1f gal",
+            r->motions, r->min_at_lowest ? "at most " : "", r->min_over_motions, r->fit.theta);
     beyond_levels(fp, r, r->fit.theta);
     fprintf(fp, ", &beta; = %.2f.</p>\n", r->fit.beta);
     if (r->motions < 20)

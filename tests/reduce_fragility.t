@@ -101,6 +101,10 @@ check "... the band column counts every resample: fitted and none reaching" \
 none=$(echo "$one" | sed -n 's/.*fitted, \([0-9]*\) none reaching.*/\1/p')
 check "... about a third none reaching ((5/6)^6 = 0.335 of 1000: $none)" \
     sh -c "[ -n '$none' ] && [ '$none' -gt 290 ] && [ '$none' -lt 380 ]"
+printf 'name = lo\nmodel = test\nrecords = sine:5:1\nseeds = 1:1:5\npga_g = 0.04:0.02:0.12\nsolver.test_scatter = 0.5\n' >g/jobs/lo.campaign
+(cd g && rq plan jobs/lo.campaign >/dev/null && rq run lo --quiet >/dev/null 2>&1 && rq reduce lo >/dev/null 2>&1)
+check "a motion over the limit at its lowest level: the minimum over the motions is 'at most' it" \
+    grep -q 'the minimum over the 5 motions is at most 39.2 gal' g/results/lo/report.html
 check "report.html: the fits table names the open end" \
     grep -q 'max_qp 0.5, pga_gal</td><td>1 of 6</td>.*<small>\[[0-9.]* gal, above the levels run\]</small>' g/results/g/report.html
 done_testing
