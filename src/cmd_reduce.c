@@ -345,6 +345,10 @@ static int reduce_option(const struct cli *c, int opt, const char *arg, struct r
     case OPT_BOOTSTRAP:
         rc = cli_integer(c, opt, arg, 0, 1000000, &n);
         ro->frag.bootstrap = (int)n;
+        /* the 2.5 and 97.5 percentiles of a handful of resamples are no band */
+        if (rc == RQ_OK && n > 0 && n < 100)
+            rc = cli_error(c, "--bootstrap %ld: too few resamples for a 95 %% band (0: none, "
+                           "or at least 100; default 1000)", n);
         return rc;
     default:
         return spool_set_option(&ro->spool, c, opt, arg);

@@ -386,8 +386,10 @@ static int read_keys(struct job *job, struct keys3d *k)
         return error_input(kv->path, 0, "irregularity_scale and irregularity_ramp_m must be >= 0");
     if (isnan(job->speed_kmh) || !(job->speed_kmh >= 0))
         return error_input(kv->path, 0, "model 3d needs speed_kmh >= 0");
+    const struct kv_entry *at = kvfile_find(kv, "speed_kmh") ? kvfile_find(kv, "speed_kmh")
+                                                             : kvfile_find(kv, "state");
     if (strcmp(state, "C") && !(job->speed_kmh > 0))   /* at rest A is C, B nothing */
-        return error_input(kv->path, kvfile_find(kv, "speed_kmh") ? kvfile_find(kv, "speed_kmh")->line : 0,
+        return error_input(kv->path, at ? at->line : 0,
                            "state %s on model 3d is the train running over the irregular track: "
                            "speed_kmh > 0 (the train at rest is state C)", state);
     if (k->earthquake && !job->record)

@@ -49,6 +49,8 @@ check "... naming the option" grep -q -- '--at-probability' err
 check "0, 10% and a word get the same message as 1.5" sh -c "for v in 0 10% x; do '$RQ_BIN' reduce f --at-probability \$v 2>&1 | grep -q \"needs a probability in (0, 1)\" || exit 1; done"
 rq reduce f --bootstrap 2.5 >/dev/null 2>&1
 check "--bootstrap 2.5: exit 2" [ $? -eq 2 ]
+rq reduce f --bootstrap 5 >/dev/null 2>err
+check "--bootstrap 5: exit 2, too few resamples for a band" sh -c "[ $? -eq 2 ] && grep -q 'too few resamples' err"
 # threshold bases (threshold.h): every basis in thresholds.csv, --basis for the headline
 tr -d '\r' <results/f/thresholds.csv >thr.csv
 check "thresholds.csv names every basis" \
