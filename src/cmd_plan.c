@@ -465,7 +465,10 @@ static int report_stale(struct plan *p, int dry_run)
                     queue_job_unlock(&j);
                 }
             }
-            printf("stale %s (%s%s): no longer in %s\n", ids.id[i], queue_state_names[states[s]],
+            char path[QUEUE_PATH_MAX], label[512];
+            job_label_file(queue_job_path(&p->q, moved ? QUEUE_STALE : states[s], ids.id[i], path),
+                           label, sizeof label);
+            printf("stale %s %s (%s%s): no longer in %s\n", ids.id[i], label, queue_state_names[states[s]],
                    moved ? ", moved to stale/" : dry_run ? ", would move to stale/" : ", running: the "
                    "next plan moves it", p->c.path);
         }
