@@ -193,8 +193,12 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
     size_t n[3] = {0, 0, 0};
     for (size_t i = 0; i < s->count; i++)
         n[s->rows[i].p.state[0] - 'A']++;
-    printf("reduce %s: %zu job results (A %zu, B %zu, C %zu), %zu State C curve%s\n", p->name,
+    printf("reduce %s: %zu job results (A %zu, B %zu, C %zu), %zu State C curve%s", p->name,
            s->count, n[0], n[1], n[2], t->curves, t->curves == 1 ? "" : "s");
+    if (t->unrun_curves)
+        printf(" and %zu record%s without any result (failed or not done)", t->unrun_curves,
+               t->unrun_curves == 1 ? "" : "s");
+    putchar('\n');
     if (s->stale)
         printf("%zu results of stale jobs (in the queue's stale/) left out\n", s->stale);
     if (s->replaced)

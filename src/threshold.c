@@ -321,6 +321,7 @@ static int add_missing_curves(struct threshold_table *t, const struct reduce_set
         size_t levels = 0;
         for (size_t k = 0; k < s->n_missing; k++)
             levels += reduce_same_curve(&s->missing[k], m) && !strcmp(s->missing[k].p.state, "C");
+        t->unrun_curves++;
         for (size_t b = 0; b < lim->nix; b++) {
             size_t nl;
             const double *limits = threshold_limits_of(lim, lim->ix[b], &nl);

@@ -128,6 +128,7 @@ struct threshold_table {
     struct threshold_row *rows;
     size_t count, alloc;
     size_t curves;                  /* State C curves found */
+    size_t unrun_curves;            /* ... and records of a set without any result (failed) */
 };
 
 /* Rows: per (model, params) group, the record rows (record, index, limit ascending),
