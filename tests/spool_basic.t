@@ -63,6 +63,8 @@ check "--dry-run: 2 stale, that would move" [ "$(grep -c '^stale .*would move to
 rq plan jobs/b.campaign >plan3.out 2>&1
 check "edited plan: 2 new" grep -q "6 jobs: 2 new, 4 already queued (4 done)" plan3.out
 check "edited plan: reports 2 stale jobs, moved to stale/" [ "$(grep -c '^stale .*moved to stale/.*no longer in' plan3.out)" -eq 2 ]
+check "... each named by its record and level (sine:5:2 or sine:5:1 at 0.01 g)" \
+    [ "$(grep -c '^stale j[0-9a-f]* sine:5:[12] test C 0.01 g (done, moved to stale/)' plan3.out)" -eq 2 ]
 check "... so done/ holds the 4 kept" [ "$(qn b done)" -eq 4 ]
 rq status b >status2.out 2>&1
 check "status with jobs left: an ETA from the median job" \
