@@ -387,8 +387,12 @@ static void threshold_cell(FILE *fp, const struct threshold_row *r)
         fprintf(fp, "not reached<br><small>&gt; %.1f</small>", r->c.max_level_gal);
         break;
     case THRESHOLD_INCOMPLETE:
-        fprintf(fp, "incomplete<br><small>&gt; %.1f; %zu level%s above failed or not done</small>",
-                r->c.max_level_gal, r->c.missing_above, r->c.missing_above == 1 ? "" : "s");
+        if (r->c.levels == 0)   /* a record without any result (threshold.c) */
+            fprintf(fp, "incomplete<br><small>no result: %zu level%s failed or not done</small>",
+                    r->c.missing_above, r->c.missing_above == 1 ? "" : "s");
+        else
+            fprintf(fp, "incomplete<br><small>&gt; %.1f; %zu level%s above failed or not done</small>",
+                    r->c.max_level_gal, r->c.missing_above, r->c.missing_above == 1 ? "" : "s");
         break;
     case THRESHOLD_NO_DATA: fputs("\xe2\x80\x94", fp); break;
     }
@@ -444,7 +448,7 @@ static void threshold_group(FILE *fp, const struct threshold_table *t, size_t fi
             record_label(fp, r->record);
         fputs("</td><td>", fp);
         if (threshold_unreached(r->c.status))
-            fprintf(fp, "%s (&gt; %.1f)", threshold_status_name(r->c.status), r->c.max_level_gal);
+            report_put_unreached(fp, &r->c);
         else
             num(fp, r->c.status == THRESHOLD_AT_LOWEST ? "&le; %.1f" : "%.1f", r->c.pga_gal);
         fputs("</td><td>", fp);
@@ -688,6 +692,15 @@ static void section_notes(FILE *fp)
 
 void report_put_html(FILE *fp, const char *s) { html(fp, s); }
 void report_put_number(FILE *fp, const char *fmt, double v) { num(fp, fmt, v); }
+
+void report_put_unreached(FILE *fp, const struct threshold_crossing *c)
+{
+    if (c->status == THRESHOLD_INCOMPLETE && c->levels == 0)
+        fprintf(fp, "incomplete (no result: %zu level%s failed or not done)", c->missing_above,
+                c->missing_above == 1 ? "" : "s");
+    else
+        fprintf(fp, "%s (&gt; %.1f)", threshold_status_name(c->status), c->max_level_gal);
+}
 void report_put_record(FILE *fp, const char *key) { record_label(fp, key); }
 
 void report_write_html(FILE *fp, const struct report_input *in)

@@ -49,6 +49,9 @@ struct report_input {
  * is NaN; a record's label with its paper slot. */
 void report_put_html(FILE *fp, const char *s);
 void report_put_number(FILE *fp, const char *fmt, double v);
+/* A crossing not reached or not known: "not reached (&gt; 98.1)", or for a record
+ * without any result "incomplete (no result: 3 levels failed or not done)". */
+void report_put_unreached(FILE *fp, const struct threshold_crossing *c);
 void report_put_record(FILE *fp, const char *key);
 /* "model M, parameters P[, options O]": a set of curves named so that two sets that
  * differ only by a solver option (solver.track = rigid, lumped) read apart. */

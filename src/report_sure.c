@@ -71,7 +71,7 @@ static double elcentro_value(const struct reduce_set *s, const struct threshold_
 static void crossing_pga(FILE *fp, const struct threshold_crossing *c)
 {
     if (threshold_unreached(c->status))
-        fprintf(fp, "%s (&gt; %.1f)", threshold_status_name(c->status), c->max_level_gal);
+        report_put_unreached(fp, c);
     else
         report_put_number(fp, c->status == THRESHOLD_AT_LOWEST ? "&le; %.1f" : "%.1f", c->pga_gal);
 }
