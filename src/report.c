@@ -285,7 +285,7 @@ static int window_cell(FILE *fp, const struct reduce_set *s, const char *key, do
                   fabs(p->motion_s - cut_s) > 1e-9;
     }
     if (!first)
-        fputs("\xe2\x80\x94", fp);
+        fputs("no result (failed or not done)", fp);
     else if (varies)
         fputs("varies by job (peaks.csv: motion_s, window)", fp);
     else {
@@ -299,6 +299,12 @@ static int window_cell(FILE *fp, const struct reduce_set *s, const char *key, do
     return by_job;
 }
 
+/* Record key of entry i of the results followed by the jobs without one. */
+static const char *record_key_at(const struct reduce_set *s, size_t i)
+{
+    return i < s->count ? s->rows[i].p.record : s->missing[i - s->count].p.record;
+}
+
 static void section_records(FILE *fp, const struct report_input *in)
 {
     const struct reduce_set *s = in->set;
@@ -307,13 +313,14 @@ static void section_records(FILE *fp, const struct report_input *in)
           "<th>paper PGA (gal)</th><th>match</th><th>window run</th></tr>\n", fp);
     char subs[1024] = "";
     size_t nsubs = 0, nrec = 0, cut_by_job = 0;
-    for (size_t i = 0; i < s->count; i++) {
-        const char *key = s->rows[i].p.record;
-        if (!key[0] || (i > 0 && !strcmp(key, s->rows[i - 1].p.record)))
+    /* the records of the results, then those of jobs without one (failed, not done) */
+    for (size_t i = 0; i < s->count + s->n_missing; i++) {
+        const char *key = record_key_at(s, i);
+        if (!key[0] || (i > 0 && !strcmp(key, record_key_at(s, i - 1))))
             continue;
         int seen = 0; /* rows are sorted by record, but be safe with unsorted sets */
         for (size_t k = 0; k < i && !seen; k++)
-            seen = !strcmp(s->rows[k].p.record, key);
+            seen = !strcmp(record_key_at(s, k), key);
         if (seen)
             continue;
         struct reduce_record_info info;

@@ -132,6 +132,8 @@ check "... the warning threshold's row names it as one that may govern" \
     grep -q '^governing,2d,,.*,max_qp,0.2,reached,.*records/other.rec may govern: none of its 1 level has a result' thr2.csv
 check "... the report's tables say no result, not '> nan'" \
     sh -c "grep -q 'no result: 1 level failed or not done' '$out/report.html' && ! grep -q '&gt; nan' '$out/report.html'"
+check "... the Records table lists it, with no result" \
+    grep -q '<td>records/other.rec</td>.*<td>no result (failed or not done)</td>' "$out/report.html"
 check "... the summary counts it beside the curves" grep -q 'State C curves and 1 record without any result (failed or not done)' reduce.out
 check "... and so does the summary line" \
     grep -q '^warning threshold (State C, Q/P 0.20): .* gal = .* g, governed by .* (records/other.rec may govern' reduce.out
