@@ -269,9 +269,11 @@ void limitcurve_report_write_html(FILE *fp, const struct limitcurve *lc,
     if (lc->count == 0)
         return;
     fputs("<h2 id=\"limitcurve\">Running-safety limit curves</h2>\n<p>Each frequency is a "
-          "sine:CYCLES:FREQ motion (from rest, State C); its amplitude is searched by the "
-          "PGA ladder and <code>reduce --refine</code> up to the first level at which each "
-          "index reaches its limit (a derailed run reaches every limit). The displacement "
+          "sine:CYCLES:FREQ motion (from rest, State C); a point is the first PGA level at "
+          "which an index reaches its limit (a derailed run reaches every limit), found "
+          "among the levels run (a campaign's PGA ladder, <code>extend</code>, and "
+          "<code>reduce --refine</code> search it closer: <code>make limitcurve</code>). The "
+          "displacement "
           "amplitude is A / (2&pi;f)&sup2;. Every point: <a href=\"limitcurve.csv\">"
           "limitcurve.csv</a>.</p>\n", fp);
     fputs("<figure id=\"fig-limitcurve\">\n", fp);
