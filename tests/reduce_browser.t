@@ -31,11 +31,11 @@ while read -r src w h; do
     check "$src: an SVG with drawn paths" [ "$(grep -c '<path' "results/demo/$src")" -ge 10 ]
 done <figs
 
-shoot() { # HTML PNG: the whole page in one tall window, fresh profile, no network
+shoot() { # HTML PNG: the whole page in one tall window (the demo report is ~6,000 px), fresh profile, no network
     HOME="$RQ_TMP/home" timeout 120 chromium --headless --no-sandbox --disable-gpu \
         --disable-background-networking --disable-component-update --disable-sync \
         --no-first-run --disable-quic --hide-scrollbars \
-        --user-data-dir="$RQ_TMP/chromium-profile" --window-size=1100,6000 \
+        --user-data-dir="$RQ_TMP/chromium-profile" --window-size=1100,9000 \
         --screenshot="$2" "file://$RQ_TMP/$1" >>chromium.log 2>&1
 }
 shoot "$r" shot.png
