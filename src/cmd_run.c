@@ -31,7 +31,8 @@ static const char run_usage[] =
     "Runs the pending jobs of jobs/NAME (or DIR), N at a time (default: the number of\n"
     "cores), one process per job; resumes an interrupted run by itself. The jobs whose\n"
     "runtime the journal knows run longest first, the others a curve at a time by rising\n"
-    "PGA; a job is named by what it is (\"elcentro-1940-ns crh-2d C 0.05 g\") and its ID.\n"
+    "PGA (3D State B jobs first); a job is named by what it is (\"elcentro-1940-ns crh-2d C\n"
+    "0.05 g\") and its ID.\n"
     "  --retries N    attempts after a failure (default 0); exit 2 (bad input) is final\n"
     "  --timeout S    wall limit of one attempt: SIGTERM, then SIGKILL after the grace\n"
     "  --grace S      SIGTERM to SIGKILL, for timeouts and stops (default 5)\n"
@@ -141,8 +142,13 @@ static int runner_next(void *ctx, struct queue_job *j)
 
 /* Longest first, from the journal's runtimes (a job that ran before and was put back):
  * the long ones do not end the run alone on one worker. The others after, a curve
- * (record, parameters, state, speed) at a time by rising PGA, so that an interrupted
- * run has covered whole curves. */
+ * (record, parameters, state, speed, seed) at a time by rising PGA, so that an
+ * interrupted run has covered whole curves. A key a job lacks sorts before any value
+ * (CURVE_KEY_END is below every printable character): the 3D State B jobs, which have no
+ * record and which every State A job of their speed and seed is paired with in
+ * superposition.csv, run first; they sorted after every record's curves, so an
+ * interrupted 3D campaign had no superposition at all. */
+#define CURVE_KEY_END '\x01'
 struct order_key {
     char id[17];
     double runtime_s;           /* NaN: not known */
@@ -183,7 +189,8 @@ static void order_key_of(const struct queue *q, const struct journal_summary *js
     size_t n = 0;
     for (size_t i = 0; i < sizeof curve_keys / sizeof curve_keys[0] && n < sizeof k->curve; i++) {
         const struct kv_entry *e = kvfile_find(&kv, curve_keys[i]);
-        n += (size_t)snprintf(k->curve + n, sizeof k->curve - n, "%s|", e ? e->value : "");
+        n += (size_t)snprintf(k->curve + n, sizeof k->curve - n, "%s%c", e ? e->value : "",
+                              CURVE_KEY_END);
     }
     const struct kv_entry *g = kvfile_find(&kv, "pga_g"), *gal = kvfile_find(&kv, "pga_gal");
     k->pga = g ? strtod(g->value, NULL) : gal ? strtod(gal->value, NULL) / (100 * 9.80665) : NAN;

@@ -65,6 +65,16 @@ order=$(awk '/ start id=/ { sub(/.* id=/, ""); sub(/ .*/, ""); print }' jobs/c/j
 check "unknown runtimes: one curve, then the other, each by rising PGA" \
     [ "$(echo "$order" | tr '\n' ';')" = "sine:5:1 0.01 ;sine:5:1 0.02 ;sine:5:1 0.03 ;sine:5:2 0.01 ;sine:5:2 0.02 ;sine:5:2 0.03 ;" ]
 
+# a 3D campaign: the State B jobs (no record; every State A job of their speed is paired
+# with one in superposition.csv) run before the records' curves
+printf 'name = o3\nmodel = 3d\nrecords = sine:5:2\npga_g = 0.02, 0.01\nstates = A, B\nspeeds_kmh = 100\nduration_s = 0.2\n' >jobs/o3.campaign
+rq plan jobs/o3.campaign >/dev/null 2>&1
+rq run o3 -j 1 >/dev/null 2>&1
+order=$(awk '/ start id=/ { sub(/.* id=/, ""); sub(/ .*/, ""); print }' jobs/o3/journal |
+    while read -r id; do sed -n 's/^state = //p; s/^pga_g = //p' "jobs/o3/queue/done/$id.job" | tr '\n' ' '; echo; done)
+check "3D: the State B job first, then State A by rising PGA" \
+    [ "$(echo "$order" | tr '\n' ';')" = "B ;0.01 A ;0.02 A ;" ]
+
 # the longest-running job on the terminal line
 if command -v script >/dev/null 2>&1; then
     mk_campaign t "records = sine:5:2" "pga_g = 0.01" "solver.test_mode = sleep" "solver.test_sleep_s = 1"
