@@ -121,19 +121,32 @@ static void no_fit(struct fragility_fit *out, enum fragility_status st)
     out->iterations = 0;
 }
 
-void fragility_fit_mle(const struct fragility_point *pts, size_t n, struct fragility_fit *out)
+/* The points' sums: trials, hits, trials x ln IM and the range of ln IM (the points with
+ * trials and an IM > 0). */
+struct point_sums {
+    double trials, hits, trials_ln_im, ln_im_min, ln_im_max;
+};
+
+static struct point_sums point_sums(const struct fragility_point *pts, size_t n)
 {
-    double sw = 0, sz = 0, st = 0, tmin = INFINITY, tmax = -INFINITY;
+    struct point_sums s = {0, 0, 0, INFINITY, -INFINITY};
     for (size_t i = 0; i < n; i++) {
         if (!(pts[i].n > 0) || !(pts[i].im > 0))
             continue;
         double t = log(pts[i].im);
-        sw += pts[i].n;
-        sz += pts[i].z;
-        st += pts[i].n * t;
-        tmin = fmin(tmin, t);
-        tmax = fmax(tmax, t);
+        s.trials += pts[i].n;
+        s.hits += pts[i].z;
+        s.trials_ln_im += pts[i].n * t;
+        s.ln_im_min = fmin(s.ln_im_min, t);
+        s.ln_im_max = fmax(s.ln_im_max, t);
     }
+    return s;
+}
+
+void fragility_fit_mle(const struct fragility_point *pts, size_t n, struct fragility_fit *out)
+{
+    struct point_sums s = point_sums(pts, n);
+    double sw = s.trials, sz = s.hits, st = s.trials_ln_im, tmin = s.ln_im_min, tmax = s.ln_im_max;
     no_fit(out, FRAGILITY_NO_FIT);
     if (!(sw > 0) || sz <= 0 || sz >= sw || !(tmax > tmin))
         return;
@@ -207,15 +220,8 @@ enum fragility_limit_kind fragility_limits(const struct fragility_point *pts, si
         *beta = 0.0;
         return FRAGILITY_STEP;
     }
-    double sw = 0, sz = 0, tmin = INFINITY, tmax = -INFINITY;
-    for (size_t i = 0; i < n; i++) {
-        if (!(pts[i].n > 0) || !(pts[i].im > 0))
-            continue;
-        sw += pts[i].n;
-        sz += pts[i].z;
-        tmin = fmin(tmin, log(pts[i].im));
-        tmax = fmax(tmax, log(pts[i].im));
-    }
+    struct point_sums s = point_sums(pts, n);
+    double sw = s.trials, sz = s.hits;
     if (!(sw > 0))
         return FRAGILITY_UNKNOWN;
     if (sz <= 0) {
@@ -226,7 +232,7 @@ enum fragility_limit_kind fragility_limits(const struct fragility_point *pts, si
         *theta = *im = 0.0;
         return FRAGILITY_ALL;
     }
-    if (!(tmax > tmin))
+    if (!(s.ln_im_max > s.ln_im_min))
         return FRAGILITY_UNKNOWN;
     double share = sz / sw;
     *beta = INFINITY;
