@@ -58,20 +58,25 @@ check "runtimes known: the four 0.5 s jobs run first" \
     [ "$(echo "$second" | head -n 4 | sort)" = "$slow" ]
 # unknown runtimes: a curve at a time, by rising PGA
 mk_campaign c "records = sine:5:2, sine:5:1" "pga_g = 0.03, 0.01, 0.02"
-rq plan jobs/c.campaign >/dev/null 2>&1
-rq run c -j 1 >/dev/null 2>&1
-order=$(awk '/ start id=/ { sub(/.* id=/, ""); sub(/ .*/, ""); print }' jobs/c/journal |
-    while read -r id; do sed -n 's/^record = //p; s/^pga_g = //p' "jobs/c/queue/done/$id.job" | tr '\n' ' '; echo; done)
+# run_order NAME KEY...: plans and runs jobs/NAME.campaign on one worker and prints, a
+# job a line in the order they started, the values of those keys in its job file
+run_order() {
+    _n=$1
+    shift
+    rq plan "jobs/$_n.campaign" >/dev/null 2>&1
+    rq run "$_n" -j 1 >/dev/null 2>&1
+    _sed=$(for _k in "$@"; do printf 's/^%s = //p;' "$_k"; done)
+    awk '/ start id=/ { sub(/.* id=/, ""); sub(/ .*/, ""); print }' "jobs/$_n/journal" |
+        while read -r id; do sed -n "$_sed" "jobs/$_n/queue/done/$id.job" | tr '\n' ' '; echo; done
+}
+order=$(run_order c record pga_g)
 check "unknown runtimes: one curve, then the other, each by rising PGA" \
     [ "$(echo "$order" | tr '\n' ';')" = "sine:5:1 0.01 ;sine:5:1 0.02 ;sine:5:1 0.03 ;sine:5:2 0.01 ;sine:5:2 0.02 ;sine:5:2 0.03 ;" ]
 
 # a 3D campaign: the State B jobs (no record; every State A job of their speed is paired
 # with one in superposition.csv) run before the records' curves
 printf 'name = o3\nmodel = 3d\nrecords = sine:5:2\npga_g = 0.02, 0.01\nstates = A, B\nspeeds_kmh = 100\nduration_s = 0.2\n' >jobs/o3.campaign
-rq plan jobs/o3.campaign >/dev/null 2>&1
-rq run o3 -j 1 >/dev/null 2>&1
-order=$(awk '/ start id=/ { sub(/.* id=/, ""); sub(/ .*/, ""); print }' jobs/o3/journal |
-    while read -r id; do sed -n 's/^state = //p; s/^pga_g = //p' "jobs/o3/queue/done/$id.job" | tr '\n' ' '; echo; done)
+order=$(run_order o3 state pga_g)
 check "3D: the State B job first, then State A by rising PGA" \
     [ "$(echo "$order" | tr '\n' ';')" = "B ;0.01 A ;0.02 A ;" ]
 
