@@ -186,6 +186,16 @@ static const char *const out_names[OUT_COUNT] = {
     "report.html",
 };
 
+/* A reduce that wrote nothing leaves an earlier one's outputs in place: say they are
+ * not of the campaign as it is (nothing is deleted: they may be all a user has). */
+static void earlier_report_note(const struct reduce_paths *p)
+{
+    char path[4200];
+    if (pathf(path, sizeof path, "%s/report.html", p->out) == RQ_OK && access(path, F_OK) == 0)
+        fprintf(stderr, "railquake: note: %s and the tables beside it are of an earlier reduce, "
+                        "not of the campaign as it is now\n", path);
+}
+
 static void summary(const struct reduce_paths *p, const struct reduce_set *s,
                     const struct threshold_table *t, const struct superposition *sp,
                     const struct figure_set *f, const struct fragility_figure *ffig)
@@ -459,6 +469,7 @@ int cmd_reduce(int argc, char **argv)
                                                     "run 'railquake run %s' first", set.stale, paths.name)
                           : error_input(paths.jobs, 0, "no job results (*.csv); run 'railquake run "
                                         "%s' first", paths.name);
+        earlier_report_note(&paths);
         goto done;
     }
     reduce_sort(&set);

@@ -20,6 +20,7 @@ states = C
 EOF2
 rq plan jobs/s.campaign >/dev/null && rq run s --quiet >/dev/null 2>&1
 check "first plan: 2 results" [ "$(ls results/s/jobs | wc -l)" -eq 2 ]
+rq reduce s >/dev/null 2>&1
 sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15500/' "$RQ_TOP/models/crh-2d.params" >models/crh-2d.params
 rq plan jobs/s.campaign >plan2.out 2>&1
 check "planned again: the 2 old jobs move to stale/" \
@@ -29,6 +30,8 @@ check "planned again: the 2 old jobs move to stale/" \
 rq reduce s >between.out 2>between.err
 check "planned again, not run: reduce has no result of the campaign (exit 2), the 2 stale left out" \
     sh -c "[ $? -eq 2 ] && grep -q 'no job results of the campaign: the 2 here are of stale jobs' between.err"
+check "... and says the report left from the first reduce is not of the campaign as it is now" \
+    grep -q "note: results/s/report.html and the tables beside it are of an earlier reduce, not of the campaign as it is now" between.err
 rq run s --quiet >/dev/null 2>&1
 check "planned again after the params changed: 4 results" [ "$(ls results/s/jobs | wc -l)" -eq 4 ]
 rq reduce s >reduce.out 2>reduce.err
