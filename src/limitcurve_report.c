@@ -272,10 +272,10 @@ void limitcurve_report_write_html(FILE *fp, const struct limitcurve *lc,
           "sine:CYCLES:FREQ motion (from rest, State C); a point is the first PGA level at "
           "which an index reaches its limit (a derailed run reaches every limit), found "
           "among the levels run (a campaign's PGA ladder, <code>extend</code>, and "
-          "<code>reduce --refine</code> search it closer: <code>make limitcurve</code>). The "
-          "displacement "
-          "amplitude is A / (2&pi;f)&sup2;. Every point: <a href=\"limitcurve.csv\">"
-          "limitcurve.csv</a>.</p>\n", fp);
+          "<code>reduce --refine</code> search it closer: ", fp);
+    report_put_shipped(fp, "limitcurve");
+    fputs("). The displacement amplitude is A / (2&pi;f)&sup2;. Every point: "
+          "<a href=\"limitcurve.csv\">limitcurve.csv</a>.</p>\n", fp);
     fputs("<figure id=\"fig-limitcurve\">\n", fp);
     if (f->drawn) {
         fprintf(fp, "<img class=\"plot\" src=\"%s\" width=\"%d\" height=\"%d\" alt=\"",

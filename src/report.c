@@ -206,13 +206,15 @@ static void section_threshold(FILE *fp, const struct report_input *in)
     for (size_t i = 0; i < t->count; i++)
         nwarn += t->rows[i].warning;
     fputs("<h2 id=\"threshold\">Warning threshold</h2>\n", fp);
-    if (nwarn == 0)
+    if (nwarn == 0) {
         fputs("<p class=\"note\">No State C results: no threshold can be given. The threshold "
               "comes from State C (the stationary train under the earthquake): give the campaign "
               "<code>states = C</code> (the default) and a PGA ladder, then <code>railquake plan "
               "jobs/NAME.campaign</code>, <code>railquake run NAME</code> and <code>railquake "
-              "reduce NAME</code>; <code>make paper</code> does it for the paper's records.</p>\n",
-              fp);
+              "reduce NAME</code>; ", fp);
+        report_put_shipped(fp, "paper");
+        fputs(" does it for the paper's records.</p>\n", fp);
+    }
     for (size_t i = 0; i < t->count; i++)
         if (t->rows[i].warning)
             warning_sentence(fp, &t->rows[i], nwarn > 1);
@@ -255,14 +257,16 @@ static void section_threshold(FILE *fp, const struct report_input *in)
         fputs("</td></tr>\n", fp);
     }
     fputs("</table>\n", fp);
-    if (synthetic)
+    if (synthetic) {
         fputs("<p class=\"note\">Every motion of this campaign is synthetic (the embedded sine "
               "and stochastic motions): the threshold is the model's response to them, not one "
               "a line could use, so it is not set beside the paper's 50 gal or the thresholds "
-              "in use. <code>make paper</code> runs the paper's six recorded earthquakes.</p>\n",
-              fp);
-    else
+              "in use. ", fp);
+        report_put_shipped(fp, "paper");
+        fputs(" runs the paper's six recorded earthquakes.</p>\n", fp);
+    } else {
         paper_record_sentence(fp, t);
+    }
 }
 
 /* ---- records -------------------------------------------------------------------------- */
@@ -475,7 +479,9 @@ static void section_thresholds(FILE *fp, const struct report_input *in)
     fputs("<h2 id=\"per-record\">Thresholds per record (State C)</h2>\n", fp);
     if (t->count == 0) {
         fputs("<p class=\"note\">No State C results: run State C jobs (<code>states = C</code> "
-              "in the campaign; <code>make paper</code> for the paper's records).</p>\n", fp);
+              "in the campaign; ", fp);
+        report_put_shipped(fp, "paper");
+        fputs(" for the paper's records).</p>\n", fp);
         return;
     }
     int several = 0;
@@ -644,8 +650,11 @@ static void section_superposition(FILE *fp, const struct report_input *in)
         html(fp, sp->note);
         fputs(". To fill it, run the same records and PGA in States A, B and C at the same "
               "speeds on the 3D model (<code>model = 3d</code>, <code>states = A, B, C</code>, "
-              "<code>speeds_kmh = ...</code>): <code>make paper3d</code> runs such a "
-              "campaign, <code>make table6</code> the paper's Table 6 alone.</p>\n", fp);
+              "<code>speeds_kmh = ...</code>): ", fp);
+        report_put_shipped(fp, "paper3d");
+        fputs(" runs such a campaign, ", fp);
+        report_put_shipped(fp, "table6");
+        fputs(" the paper's Table 6 alone.</p>\n", fp);
     } else {
         fputs("<table><tr><th>record</th><th>PGA (gal)</th><th>speed (km/h)</th>"
               "<th>Q/P A</th><th>B</th><th>C</th><th>B + C</th><th>|A &minus; (B + C)|</th>"
@@ -709,6 +718,13 @@ void report_put_unreached(FILE *fp, const struct threshold_crossing *c)
         fprintf(fp, "%s (&gt; %.1f)", threshold_status_name(c->status), c->max_level_gal);
 }
 void report_put_record(FILE *fp, const char *key) { record_label(fp, key); }
+
+void report_put_shipped(FILE *fp, const char *name)
+{
+    fprintf(fp, "<code>make %s</code> (in railquake's source tree; its campaign "
+                "<code>jobs/%s.campaign</code> is installed in <code>share/railquake/jobs/</code>)",
+            name, name);
+}
 
 void report_write_html(FILE *fp, const struct report_input *in)
 {

@@ -53,6 +53,9 @@ void report_put_number(FILE *fp, const char *fmt, double v);
  * without any result "incomplete (no result: 3 levels failed or not done)". */
 void report_put_unreached(FILE *fp, const struct threshold_crossing *c);
 void report_put_record(FILE *fp, const char *key);
+/* A shipped campaign's make target, with its campaign file for an installed program,
+ * which has no make targets. */
+void report_put_shipped(FILE *fp, const char *name);
 /* "model M, parameters P[, options O]": a set of curves named so that two sets that
  * differ only by a solver option (solver.track = rigid, lumped) read apart. */
 void report_put_set_name(FILE *fp, const char *model, const char *params, const char *options);

@@ -299,12 +299,15 @@ static void group_sentence(FILE *fp, const struct fragility_row *r, double p)
             r->motions, r->min_at_lowest ? "at most " : "", r->min_over_motions, r->fit.theta);
     beyond_levels(fp, r, r->fit.theta);
     fprintf(fp, ", &beta; = %.2f.</p>\n", r->fit.beta);
-    if (r->motions < 20)
+    if (r->motions < 20) {
         fprintf(fp, "<p class=\"note\">%zu motions: fewer than the 20 a fragility fit wants; the "
                     "band is wide and a single motion moves it, and each limit is fitted on its "
                     "own, so the fits of two limits may cross (a higher limit reached at a lower "
-                    "PGA). <code>make fragility</code> runs the paper's records, the alternates "
-                    "and stochastic motions of two site classes.</p>\n", r->motions);
+                    "PGA). ", r->motions);
+        report_put_shipped(fp, "fragility");
+        fputs(" runs the paper's records, the alternates and stochastic motions of two site "
+              "classes.</p>\n", fp);
+    }
 }
 
 static void section_sure(FILE *fp, const struct report_sure_input *in)

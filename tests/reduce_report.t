@@ -34,6 +34,8 @@ check "the per-record table gives the bracket beside the threshold" \
 check "real records: the thresholds in use are in the table" grep -q "Shinkansen (Japan)" sub.html
 check "an empty superposition says what to run (make paper3d)" \
     grep -q "The superposition table is empty: .*make paper3d" sub.html
+check "... and, for an installed program (no make targets), the campaign file it runs" \
+    grep -q "make paper3d</code> (in railquake's source tree; its campaign <code>jobs/paper3d.campaign</code> is installed in <code>share/railquake/jobs/</code>)" sub.html
 if [ "$have_gnuplot" = 1 ]; then
     check "the Q/P figure: the paper's 50 gal and the thresholds in use as vertical lines" \
         sh -c "grep -q 'the paper 50 gal' results/sub/fig_qp_vs_pga.svg && grep -q 'Shinkansen 40 gal' results/sub/fig_qp_vs_pga.svg && grep -q 'France 65 gal' results/sub/fig_qp_vs_pga.svg"
