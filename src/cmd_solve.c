@@ -146,11 +146,19 @@ int cmd_solve(int argc, char **argv)
     rc = kvfile_check_unused(&job.keys);
     if (rc < 0)
         goto done;
+    /* the row names the job's params, seed and solver options, as peaks.csv does */
+    char options[256];
+    const char *params = "", *seed = "";
+    kvfile_get_string(&job.keys, "params", &params, 0);
+    kvfile_get_string(&job.keys, "seed", &seed, 0);
+    if ((rc = job_options(&job.keys, NULL, options, sizeof options)) < 0)
+        goto done;
+    struct peaks_identity id = {params, seed, options};
     if (out_path) {
-        rc = peaks_write_file(out_path, &peaks, !reproducible);
+        rc = peaks_write_file(out_path, &peaks, &id, !reproducible);
     } else {
-        peaks_write_header(stdout);
-        peaks_write_row(stdout, &peaks, !reproducible);
+        peaks_write_identified_header(stdout);
+        peaks_write_identified_row(stdout, &peaks, &id, !reproducible, 10, 0);
         if (fflush(stdout) != 0)
             rc = error_run("cannot write the peaks to stdout");
     }

@@ -41,36 +41,62 @@ void peaks_init(struct peaks *p)
     strcpy(p->status, "ok");
 }
 
-void peaks_write_header(FILE *fp)
+/* the last of the text columns the solver writes first (those before status) */
+static int last_identity_column(void)
 {
-    for (int c = 0; c < peaks_column_count; c++)
-        csv_put_text(fp, peaks_columns[c].name, c == 0);
-    csv_end_row(fp);
+    int n = 0;
+    while (n < peaks_column_count && peaks_columns[n].kind == PEAKS_TEXT &&
+           strcmp(peaks_columns[n].name, "status"))
+        n++;
+    return n - 1;
 }
 
-void peaks_write_row(FILE *fp, const struct peaks *p, int timing)
+void peaks_write_identified_header(FILE *fp)
 {
+    int last = last_identity_column();
     for (int c = 0; c < peaks_column_count; c++) {
-        const struct peaks_column *col = &peaks_columns[c];
-        const char *field = (const char *)p + col->offset;
-        if (col->kind == PEAKS_TEXT)
-            csv_put_text(fp, field, c == 0);
-        else if (col->timing && !timing)
-            csv_put_number(fp, NAN, 10, c == 0);
-        else
-            csv_put_number(fp, *(const double *)field, 10, c == 0);
+        csv_put_text(fp, peaks_columns[c].name, c == 0);
+        if (c == last) {
+            csv_put_text(fp, "params", 0);
+            csv_put_text(fp, "seed", 0);
+            csv_put_text(fp, "options", 0);
+        }
     }
     csv_end_row(fp);
 }
 
-int peaks_write_file(const char *path, const struct peaks *p, int timing)
+void peaks_write_identified_row(FILE *fp, const struct peaks *p, const struct peaks_identity *id,
+                                int timing, int digits, int rounded)
+{
+    int last = last_identity_column();
+    for (int c = 0; c < peaks_column_count; c++) {
+        const struct peaks_column *col = &peaks_columns[c];
+        const char *field = (const char *)p + col->offset;
+        double v = col->kind == PEAKS_TEXT || (col->timing && !timing) ? NAN : *(const double *)field;
+        if (col->kind == PEAKS_TEXT)
+            csv_put_text(fp, field, c == 0);
+        else if (rounded)
+            csv_put_rounded(fp, v, digits, c == 0);
+        else
+            csv_put_number(fp, v, digits, c == 0);
+        if (c == last) {
+            csv_put_text(fp, id->params, 0);
+            csv_put_text(fp, id->seed, 0);
+            csv_put_text(fp, id->options, 0);
+        }
+    }
+    csv_end_row(fp);
+}
+
+int peaks_write_file(const char *path, const struct peaks *p, const struct peaks_identity *id,
+                     int timing)
 {
     struct textfile_out out;
     int rc = textfile_open(&out, path);
     if (rc < 0)
         return rc;
-    peaks_write_header(out.fp);
-    peaks_write_row(out.fp, p, timing);
+    peaks_write_identified_header(out.fp);
+    peaks_write_identified_row(out.fp, p, id, timing, 10, 0);
     return textfile_commit(&out);
 }
 

@@ -70,10 +70,21 @@ struct peaks {
 
 /* All numbers NaN, strings empty, status "ok". */
 void peaks_init(struct peaks *p);
-void peaks_write_header(FILE *fp);
-void peaks_write_row(FILE *fp, const struct peaks *p, int timing);
-/* Header + one row, to path atomically (textfile.h). */
-int peaks_write_file(const char *path, const struct peaks *p, int timing);
+/* A row for people (peaks.csv, solve's standard output): the job file's params, seed
+ * and solver options (job_options: two rows that differ by an option alone are two
+ * vehicles or solvers) after the text columns the solver writes first; the numbers at
+ * `digits` significant digits, rounded (csv_put_rounded) when rounded is 1. */
+struct peaks_identity {
+    const char *params, *seed, *options;    /* "" when default, unknown or none */
+};
+void peaks_write_identified_header(FILE *fp);
+void peaks_write_identified_row(FILE *fp, const struct peaks *p, const struct peaks_identity *id,
+                                int timing, int digits, int rounded);
+/* Header + one row with its identity at 10 digits, to path atomically (textfile.h): a
+ * job's result file, which thereby names its params, seed and options itself (the
+ * reducer takes them from the job file, and reads the columns by name). */
+int peaks_write_file(const char *path, const struct peaks *p, const struct peaks_identity *id,
+                     int timing);
 
 /* Column table for readers (the reducer). */
 enum peaks_column_kind { PEAKS_TEXT, PEAKS_NUMBER };

@@ -458,35 +458,11 @@ int reduce_same_curve(const struct reduce_row *a, const struct reduce_row *b)
  * REDUCE_PEAKS_DIGITS significant digits (counts exact). The result files keep 10. */
 void reduce_write_peaks(const struct reduce_set *s, FILE *fp)
 {
-    int nid = 0;
-    while (nid < peaks_column_count && peaks_columns[nid].kind == PEAKS_TEXT &&
-           strcmp(peaks_columns[nid].name, "status"))
-        nid++;
-    for (int c = 0; c < peaks_column_count; c++) {
-        csv_put_text(fp, peaks_columns[c].name, c == 0);
-        if (c == nid - 1) {
-            csv_put_text(fp, "params", 0);
-            csv_put_text(fp, "seed", 0);
-            csv_put_text(fp, "options", 0);
-        }
-    }
-    csv_end_row(fp);
+    peaks_write_identified_header(fp);
     for (size_t i = 0; i < s->count; i++) {
         const struct reduce_row *r = &s->rows[i];
-        for (int c = 0; c < peaks_column_count; c++) {
-            const struct peaks_column *col = &peaks_columns[c];
-            const char *field = (const char *)&r->p + col->offset;
-            if (col->kind == PEAKS_TEXT)
-                csv_put_text(fp, field, c == 0);
-            else
-                csv_put_rounded(fp, *(const double *)field, REDUCE_PEAKS_DIGITS, c == 0);
-            if (c == nid - 1) {
-                csv_put_text(fp, r->params, 0);
-                csv_put_text(fp, r->seed, 0);
-                csv_put_text(fp, r->options, 0);
-            }
-        }
-        csv_end_row(fp);
+        struct peaks_identity id = {r->params, r->seed, r->options};
+        peaks_write_identified_row(fp, &r->p, &id, 1, REDUCE_PEAKS_DIGITS, 1);
     }
 }
 

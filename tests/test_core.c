@@ -136,9 +136,15 @@ static void test_peaks_roundtrip(void)
     p.pga_g = 0.05;
     p.cpu_s = 1.5;
     const char *path = tmp_path("p.csv");
-    ok(peaks_write_file(path, &p, 0) == RQ_OK, "peaks file written");
+    struct peaks_identity id = {"models/x.params", "3", "track=fe"};
+    ok(peaks_write_file(path, &p, &id, 0) == RQ_OK, "peaks file written");
     struct csv_table t;
     ok(csv_read(&t, path) == RQ_OK && t.rows == 1, "peaks file has one row");
+    ok(csv_column(&t, "params") == csv_column(&t, "record") + 1 &&
+       !strcmp(csv_cell(&t, 0, csv_column(&t, "params")), "models/x.params") &&
+       !strcmp(csv_cell(&t, 0, csv_column(&t, "seed")), "3") &&
+       !strcmp(csv_cell(&t, 0, csv_column(&t, "options")), "track=fe"),
+       "the row names its params, seed and options after the record, as peaks.csv");
     ok(peaks_from_csv_row(&q, &t, 0) == RQ_OK, "peaks row parsed");
     ok(!strcmp(q.record, p.record), "text round trip through formula escape");
     ok(q.max_qp == 0.123456789 || fabs(q.max_qp - p.max_qp) < 1e-10, "number round trip to 10 digits");

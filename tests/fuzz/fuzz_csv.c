@@ -25,7 +25,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         for (size_t row = 0; row < t.rows; row++) {
             struct peaks p;
             if (peaks_from_csv_row(&p, &t, row) == 0 && sink)
-                peaks_write_row(sink, &p, 1);
+                peaks_write_identified_row(sink, &p, &(struct peaks_identity){"", "", ""}, 1, 10, 0);
         }
         if (sink)
             fclose(sink);
