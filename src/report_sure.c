@@ -326,6 +326,11 @@ static void section_sure(FILE *fp, const struct report_sure_input *in)
                                : "No bootstrap was asked for (--bootstrap 0): PGA has no band, and "
                                  "PGV and SI the asymptotic one, which counts each motion's levels "
                                  "as independent trials and is too narrow. ", fp);
+    fputs("A fit is <i>separated</i> when every level at which a motion has reached the limit "
+          "lies at or above every level at which one has not (above: complete separation; one "
+          "level with both: quasi-complete, e.g. 0 of 3, 2 of 3, 3 of 3): the likelihood has no "
+          "maximum, so &theta; is put at the switch and &beta; at 0, a step, not a measured "
+          "dispersion. ", fp);
     fputs("All rows in <a href=\"fragility.csv\">fragility.csv</a>.</p>\n", fp);
     if (f->count == 0) {
         fputs("<p class=\"note\">No State A or C results with a PGA: no fragility.</p>\n", fp);

@@ -76,6 +76,8 @@ rq reduce f >/dev/null 2>&1
 check "report.html: the bases section, every basis named" \
     sh -c "grep -q 'id=\"bases\"' results/f/report.html && grep -q '(max_hp)' results/f/report.html && grep -q '(max_lift_mm)' results/f/report.html"
 check "report.html: the section 'How sure is this threshold'" grep -q 'id="how-sure"' results/f/report.html
+check "... which says what a separated fit is, quasi-complete separation included" \
+    grep -q "A fit is <i>separated</i> when .*one level with both: quasi-complete" results/f/report.html
 check "... reads the threshold at 5 % with its band beside the minimum over the 40 motions" \
     grep -q 'the PGA at which 5 % of motions reach max_qp 0.2 is <b>[0-9.]* gal</b>.* (95 % band from [0-9.]* gal to [0-9.]* gal, over [0-9]* resamples of the motions); the minimum over the 40 motions is' results/f/report.html
 if command -v gnuplot >/dev/null 2>&1; then
