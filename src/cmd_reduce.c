@@ -226,7 +226,10 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
         const struct threshold_row *g = &t->rows[i];
         if (!g->warning)
             continue;
-        printf("warning threshold (State C, %s %.2f", g->index == THRESHOLD_QP ? "Q/P" : threshold_index_name(g->index), g->limit);
+        printf("warning threshold (State C");
+        if (g->speed_kmh > 0)
+            printf(" at %g km/h", g->speed_kmh);
+        printf(", %s %.2f", g->index == THRESHOLD_QP ? "Q/P" : threshold_index_name(g->index), g->limit);
         if (g->params[0])
             printf(", %s", g->params);
         if (g->options && g->options[0])

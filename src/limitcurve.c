@@ -51,7 +51,7 @@ static int nullcmp(const char *a, const char *b)
 int limitcurve_same_set(const struct limitcurve_point *a, const struct limitcurve_point *b)
 {
     return !nullcmp(a->model, b->model) && !nullcmp(a->params, b->params) &&
-           !nullcmp(a->options, b->options);
+           !nullcmp(a->options, b->options) && a->speed_kmh == b->speed_kmh;
 }
 
 int limitcurve_same_curve(const struct limitcurve_point *a, const struct limitcurve_point *b)
@@ -59,7 +59,7 @@ int limitcurve_same_curve(const struct limitcurve_point *a, const struct limitcu
     return limitcurve_same_set(a, b) && a->index == b->index && a->limit == b->limit;
 }
 
-/* Set, basis, limit, frequency, cycles. */
+/* Set, speed, basis, limit, frequency, cycles. */
 static int point_cmp(const void *pa, const void *pb)
 {
     const struct limitcurve_point *a = pa, *b = pb;
@@ -68,6 +68,8 @@ static int point_cmp(const void *pa, const void *pb)
         c = nullcmp(a->params, b->params);
     if (!c)
         c = nullcmp(a->options, b->options);
+    if (!c)
+        c = (a->speed_kmh > b->speed_kmh) - (a->speed_kmh < b->speed_kmh);
     if (!c)
         c = (int)a->index - (int)b->index;
     if (!c)
@@ -104,6 +106,7 @@ int limitcurve_compute(struct limitcurve *lc, const struct threshold_table *t)
         p.model = r->model;
         p.params = r->params;
         p.options = r->options;
+        p.speed_kmh = r->speed_kmh;
         p.record = r->record;
         p.index = r->index;
         p.limit = r->limit;
@@ -136,6 +139,7 @@ void limitcurve_write_csv(const struct limitcurve *lc, FILE *fp)
         "model", "params", "options", "index", "limit", "record", "cycles", "freq_hz",
         "period_s", "status", "amplitude_gal", "amplitude_g", "displacement_mm",
         "lower_level_gal", "upper_level_gal", "max_level_gal", "levels", "stop_governed",
+        "speed_kmh",
     };
     for (size_t k = 0; k < sizeof header / sizeof header[0]; k++)
         csv_put_text(fp, header[k], k == 0);
@@ -161,6 +165,7 @@ void limitcurve_write_csv(const struct limitcurve *lc, FILE *fp)
         csv_put_number(fp, p->c.max_level_gal, 10, 0);
         csv_put_number(fp, (double)p->c.levels, 10, 0);
         csv_put_text(fp, isnan(si) ? "" : si > 0 ? "yes" : "no", 0);
+        csv_put_number(fp, p->speed_kmh, 10, 0);
         csv_end_row(fp);
     }
 }

@@ -25,6 +25,7 @@
 
 struct limitcurve_point {
     const char *model, *params, *options;   /* borrowed from the threshold table */
+    double speed_kmh;                       /* its State C curves' speed: a set of its own */
     const char *record;
     enum threshold_index index;
     double limit;
@@ -36,7 +37,7 @@ struct limitcurve_point {
 struct limitcurve {
     struct limitcurve_point *pts;
     size_t count, alloc;
-    size_t sets;            /* parameter sets (model, params, options) with points */
+    size_t sets;            /* parameter sets (model, params, options, speed) with points */
 };
 
 /* "sine:CYCLES:FREQ_HZ[:DT_S]": 0 and the cycles and frequency, or 1 when the record

@@ -71,8 +71,11 @@ static size_t find_curves(const struct limitcurve *lc, struct curve *cv)
 static void curve_label(const struct limitcurve *lc, const struct curve *c, char *buf, size_t size)
 {
     const struct limitcurve_point *p = &lc->pts[c->first];
-    snprintf(buf, size, "%.60s %s%s%.60s: %s %g", p->model, base_name(p->params),
-             p->options && p->options[0] ? " " : "", p->options ? p->options : "",
+    char speed[32] = "";
+    if (p->speed_kmh > 0)
+        snprintf(speed, sizeof speed, " %g km/h", p->speed_kmh);
+    snprintf(buf, size, "%.60s %s%s%.60s%s: %s %g", p->model, base_name(p->params),
+             p->options && p->options[0] ? " " : "", p->options ? p->options : "", speed,
              basis_label(p->index), p->limit);
 }
 
@@ -249,6 +252,8 @@ static void curve_row(FILE *fp, const struct limitcurve *lc, size_t first, size_
         fputs(" ", fp);
         report_put_html(fp, p->options);
     }
+    if (p->speed_kmh > 0)
+        fprintf(fp, " %g km/h", p->speed_kmh);
     fprintf(fp, "</td><td>%s %g</td><td>%zu / %zu</td><td>", basis_label(p->index), p->limit,
             reached, last - first);
     report_put_number(fp, "%.1f", low ? low->amplitude_gal : NAN);

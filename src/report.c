@@ -79,9 +79,22 @@ void report_put_set_name(FILE *fp, const char *model, const char *params, const 
     }
 }
 
+void report_put_state_c(FILE *fp, const char *model, double speed_kmh)
+{
+    if (speed_kmh > 0)
+        fprintf(fp, "State C at %g km/h", speed_kmh);
+    else
+        fputs(strcmp(model, "3d") ? "State C" : "State C at rest", fp);
+}
+
+/* the set, and on the 3D model the speed of its State C curves */
 static void set_name(FILE *fp, const struct threshold_row *r)
 {
     report_put_set_name(fp, r->model, r->params, r->options);
+    if (r->speed_kmh > 0 || !strcmp(r->model, "3d")) {
+        fputs(", ", fp);
+        report_put_state_c(fp, r->model, r->speed_kmh);
+    }
 }
 
 static void record_label(FILE *fp, const char *key)
@@ -129,7 +142,9 @@ static void warning_sentence(FILE *fp, const struct threshold_row *g, int severa
         set_name(fp, g);
         fputs(": ", fp);
     }
-    fputs("<b>Warning threshold</b> (State C, max Q/P reaching 0.20): ", fp);
+    fputs("<b>Warning threshold</b> (", fp);
+    report_put_state_c(fp, g->model, g->speed_kmh);
+    fputs(", max Q/P reaching 0.20): ", fp);
     switch (g->c.status) {
     case THRESHOLD_REACHED:
     case THRESHOLD_AT_LOWEST:
@@ -379,12 +394,6 @@ static void section_records(FILE *fp, const struct report_input *in)
 
 /* ---- thresholds per record ------------------------------------------------------------ */
 
-static int same_set(const struct threshold_row *a, const struct threshold_row *b)
-{
-    return !strcmp(a->model, b->model) && !strcmp(a->params, b->params) &&
-           !strcmp(a->options ? a->options : "", b->options ? b->options : "");
-}
-
 static void threshold_cell(FILE *fp, const struct threshold_row *r)
 {
     fprintf(fp, "<td%s>", r->warning ? " class=\"warn\"" : "");
@@ -486,14 +495,14 @@ static void section_thresholds(FILE *fp, const struct report_input *in)
     }
     int several = 0;
     for (size_t i = 1; i < t->count; i++)
-        several |= !same_set(&t->rows[0], &t->rows[i]);
+        several |= !threshold_same_set(&t->rows[0], &t->rows[i]);
     fputs("<p>PGA in gal at which the index first reaches the limit, interpolated linearly "
           "between the two levels around the crossing; &le;: the lowest level run already "
           "reaches it; not reached: up to the highest level run. All values in "
           "<a href=\"thresholds.csv\">thresholds.csv</a>.</p>\n", fp);
     size_t first = 0;
     for (size_t i = 1; i <= t->count; i++)
-        if (i == t->count || !same_set(&t->rows[first], &t->rows[i])) {
+        if (i == t->count || !threshold_same_set(&t->rows[first], &t->rows[i])) {
             threshold_group(fp, t, first, i, several);
             first = i;
         }

@@ -59,6 +59,8 @@ void report_put_shipped(FILE *fp, const char *name);
 /* "model M, parameters P[, options O]": a set of curves named so that two sets that
  * differ only by a solver option (solver.track = rigid, lumped) read apart. */
 void report_put_set_name(FILE *fp, const char *model, const char *params, const char *options);
+/* "State C", on the 3D model "State C at rest", or "State C at 300 km/h". */
+void report_put_state_c(FILE *fp, const char *model, double speed_kmh);
 
 void report_write_html(FILE *fp, const struct report_input *in);
 

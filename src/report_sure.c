@@ -30,20 +30,13 @@ static const char *basis_label(enum threshold_index ix)
 
 static const char *opt(const char *s) { return s ? s : ""; }
 
-/* Row r belongs to the set of w (model, params, options). */
-static int same_set(const struct threshold_row *w, const struct threshold_row *r)
-{
-    return !strcmp(w->model, r->model) && !strcmp(w->params, r->params) &&
-           !strcmp(opt(w->options), opt(r->options));
-}
-
 static const struct threshold_row *governing(const struct threshold_table *t,
                                              const struct threshold_row *w,
                                              enum threshold_index ix, double limit)
 {
     for (size_t i = 0; i < t->count; i++) {
         const struct threshold_row *r = &t->rows[i];
-        if (r->governing && r->index == ix && fabs(r->limit - limit) < 1e-12 && same_set(w, r))
+        if (r->governing && r->index == ix && fabs(r->limit - limit) < 1e-12 && threshold_same_set(w, r))
             return r;
     }
     return NULL;
@@ -57,7 +50,7 @@ static double elcentro_value(const struct reduce_set *s, const struct threshold_
     for (size_t i = 0; i < s->count; i++) {
         const struct reduce_row *r = &s->rows[i];
         if (strcmp(r->p.state, "C") || strcmp(r->p.model, w->model) || strcmp(r->params, w->params) ||
-            strcmp(r->options, opt(w->options)) ||
+            strcmp(r->options, opt(w->options)) || r->p.speed_kmh != w->speed_kmh ||
             !strstr(r->p.record, "elcentro-1940-ns") || fabs(r->p.pga_g - 0.1) > 1e-9)
             continue;
         double x = threshold_index_value(&r->p, ix);
@@ -232,7 +225,7 @@ static void crossings_table(FILE *fp, const struct threshold_table *t,
         const struct threshold_row *r = &t->rows[i];
         if (r->governing || r->index != basis || fabs(r->limit - THRESHOLD_WARNING_QP) > 1e-12 ||
             strcmp(r->model, a->model) || strcmp(r->params, a->params) ||
-            strcmp(opt(r->options), opt(a->options)))
+            strcmp(opt(r->options), opt(a->options)) || r->speed_kmh != a->speed_kmh)
             continue;
         fputs("<tr><td>", fp);
         report_put_record(fp, r->record);

@@ -31,7 +31,7 @@ static int eq(const char *a, const char *b)
 }
 
 /* The row of params matching base row r (same record or governing, basis, limit,
- * model, options). */
+ * model, options, speed). */
 static const struct threshold_row *match(const struct threshold_table *t, const char *params,
                                          const struct threshold_row *r)
 {
@@ -39,7 +39,7 @@ static const struct threshold_row *match(const struct threshold_table *t, const 
         const struct threshold_row *x = &t->rows[i];
         if (x->governing == r->governing && x->index == r->index && x->limit == r->limit &&
             eq(x->params, params) && eq(x->model, r->model) && eq(x->options, r->options) &&
-            (r->governing || eq(x->record, r->record)))
+            x->speed_kmh == r->speed_kmh && (r->governing || eq(x->record, r->record)))
             return x;
     }
     return NULL;

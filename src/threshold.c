@@ -196,9 +196,27 @@ static int push_row(struct threshold_table *t, const struct threshold_row *row)
     return RQ_OK;
 }
 
+/* A group: a set (model, params, options) at one speed (threshold_same_set). */
 static int group_cmp(const struct reduce_row *a, const struct reduce_row *b)
 {
-    return reduce_set_cmp(a, b);
+    int c = reduce_set_cmp(a, b);
+    return c ? c : (a->p.speed_kmh > b->p.speed_kmh) - (a->p.speed_kmh < b->p.speed_kmh);
+}
+
+/* One State C curve: a record of one group. The queue's missing levels (s->missing)
+ * are of every state: those of the other states are not this curve's. */
+static int same_c_curve(const struct reduce_row *a, const struct reduce_row *b)
+{
+    return !strcmp(a->p.state, "C") && !strcmp(b->p.state, "C") && group_cmp(a, b) == 0 &&
+           !strcmp(a->p.record, b->p.record);
+}
+
+static const char *opt_of(const char *s) { return s ? s : ""; }
+
+int threshold_same_set(const struct threshold_row *a, const struct threshold_row *b)
+{
+    return !strcmp(a->model, b->model) && !strcmp(a->params, b->params) &&
+           !strcmp(opt_of(a->options), opt_of(b->options)) && a->speed_kmh == b->speed_kmh;
 }
 
 static int curve_qsort_cmp(const void *pa, const void *pb)
@@ -254,7 +272,7 @@ static void mark_incomplete(const struct reduce_set *s, const struct reduce_row 
          * interpolation spans them: the note says so (the status stays) */
         size_t inside = 0;
         for (size_t i = 0; i < s->n_missing; i++)
-            inside += reduce_same_curve(curve, &s->missing[i]) && s->missing[i].p.pga_gal > row->c.lower_gal &&
+            inside += same_c_curve(curve, &s->missing[i]) && s->missing[i].p.pga_gal > row->c.lower_gal &&
                       s->missing[i].p.pga_gal < row->c.upper_gal;
         if (inside)
             snprintf(row->note, sizeof row->note, "%zu level%s between %.4g and %.4g gal failed or not done",
@@ -264,7 +282,7 @@ static void mark_incomplete(const struct reduce_set *s, const struct reduce_row 
     if (row->c.status != THRESHOLD_NOT_REACHED)
         return;
     for (size_t i = 0; i < s->n_missing; i++)
-        row->c.missing_above += reduce_same_curve(curve, &s->missing[i]) &&
+        row->c.missing_above += same_c_curve(curve, &s->missing[i]) &&
                                 s->missing[i].p.pga_gal > row->c.max_level_gal;
     if (!row->c.missing_above)
         return;
@@ -288,6 +306,7 @@ static int add_curve(struct threshold_table *t, const struct reduce_set *s, cons
             row.model = rows[0]->p.model;
             row.params = rows[0]->params;
             row.options = rows[0]->options;
+            row.speed_kmh = rows[0]->p.speed_kmh;
             row.index = ix;
             row.limit = limits[k];
             threshold_cross(pts, m, limits[k], &row.c);
@@ -320,7 +339,7 @@ static int add_missing_curves(struct threshold_table *t, const struct reduce_set
             continue;
         size_t levels = 0;
         for (size_t k = 0; k < s->n_missing; k++)
-            levels += reduce_same_curve(&s->missing[k], m) && !strcmp(s->missing[k].p.state, "C");
+            levels += same_c_curve(&s->missing[k], m);
         t->unrun_curves++;
         for (size_t b = 0; b < lim->nix; b++) {
             size_t nl;
@@ -332,6 +351,7 @@ static int add_missing_curves(struct threshold_table *t, const struct reduce_set
                 row.model = m->p.model;
                 row.params = m->params;
                 row.options = m->options;
+                row.speed_kmh = m->p.speed_kmh;
                 row.index = lim->ix[b];
                 row.limit = limits[k];
                 threshold_cross(NULL, 0, limits[k], &row.c);
@@ -370,6 +390,7 @@ static void governing_row(const struct threshold_table *t, size_t first, size_t 
         g->model = r->model;
         g->params = r->params;
         g->options = r->options;
+        g->speed_kmh = r->speed_kmh;
         if (r->c.status == THRESHOLD_INCOMPLETE && r->c.levels == 0) {
             unrun = r;      /* add_missing_curves: no level of it has a result */
             continue;
@@ -528,7 +549,7 @@ int threshold_compute(struct threshold_table *t, const struct reduce_set *s,
         size_t group_first_row = t->count, j = i;
         while (j < n && group_cmp(c[i], c[j]) == 0) {
             size_t k = j;
-            while (k < n && reduce_same_curve(c[j], c[k]))
+            while (k < n && same_c_curve(c[j], c[k]))
                 k++;
             rc = add_curve(t, s, c + j, k - j, &lim, pts);
             if (rc < 0)
@@ -565,7 +586,7 @@ void threshold_write_csv(const struct threshold_table *t, FILE *fp)
         "row_type", "model", "params", "record", "index", "limit", "status",
         "pga_gal", "pga_g", "pgv_cm_s", "si_cm", "lower_level_gal", "upper_level_gal",
         "max_level_gal", "levels", "pgv_record", "si_record", "warning_threshold", "note",
-        "stop_governed", "stop_impacts", "options",
+        "stop_governed", "stop_impacts", "options", "speed_kmh",
     };
     for (size_t k = 0; k < sizeof header / sizeof header[0]; k++)
         csv_put_text(fp, header[k], k == 0);
@@ -614,6 +635,7 @@ void threshold_write_csv_rows(const struct threshold_table *t, FILE *fp)
         csv_put_text(fp, isnan(si) ? "" : si > 0 ? "yes" : "no", 0);
         csv_put_number(fp, si, 10, 0);
         csv_put_text(fp, r->options ? r->options : "", 0);
+        csv_put_number(fp, r->speed_kmh, 10, 0);
         csv_end_row(fp);
     }
 }

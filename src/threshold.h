@@ -117,6 +117,7 @@ struct threshold_row {
     const char *record;             /* the record, or for governing the record that governs */
     const char *model, *params;
     const char *options;            /* the set's solver options (reduce.h) */
+    double speed_kmh;               /* the curves' speed: 0 at rest (3D State C may run) */
     enum threshold_index index;
     double limit;
     struct threshold_crossing c;
@@ -131,8 +132,8 @@ struct threshold_table {
     size_t unrun_curves;            /* ... and records of a set without any result (failed) */
 };
 
-/* Rows: per (model, params) group, the record rows (record, index, limit ascending),
- * then the governing rows. s need not be sorted. */
+/* Rows: per group (model, params, options and speed: threshold_same_set), the record
+ * rows (record, index, limit ascending), then the governing rows. s need not be sorted. */
 int threshold_compute(struct threshold_table *t, const struct reduce_set *s,
                       const struct threshold_limits *lim);
 /* The State C rows of s that have a PGA, sorted by model, params, record and PGA, so
@@ -140,6 +141,10 @@ int threshold_compute(struct threshold_table *t, const struct reduce_set *s,
  * frees; NULL when n = 0). */
 int threshold_curve_rows(const struct reduce_set *s, const struct reduce_row ***out, size_t *n);
 void threshold_write_csv(const struct threshold_table *t, FILE *fp);
+/* 1 when two rows are of one group: model, params, options and speed. A State C curve at
+ * 300 km/h is another train than at rest, never one curve with it (the largest value of
+ * the two at each level crosses a limit where neither curve does). */
+int threshold_same_set(const struct threshold_row *a, const struct threshold_row *b);
 /* The rows alone (no header): a second table of other bases after the first. */
 void threshold_write_csv_rows(const struct threshold_table *t, FILE *fp);
 /* The bases lim does not tabulate, as limits for a second table (same limits). */

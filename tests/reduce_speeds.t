@@ -1,0 +1,41 @@
+#!/bin/sh
+# reduce_speeds.t — State C at several speeds (the 3D model: the train at rest and running
+# on the smooth track under the earthquake) gives a threshold per speed, never one curve
+# of the largest value at each level over the speeds, which crosses a limit where neither
+# speed's own curve does.
+#   0 km/h:   max_qp = 0.05 + 0.002 * gal  -> 0.20 at 75 gal exactly
+#   300 km/h: max_qp = 0.199                -> 0.20 not reached
+# The two merged would cross 0.20 between 68.6 gal (0.199) and 78.5 gal (0.207) at 69.9.
+. tests/lib.sh
+. tests/reduce_data.sh
+cd "$RQ_TMP" || exit 1
+mkdir tmp
+export TMPDIR="$RQ_TMP/tmp"
+rq_dir=results/sp/jobs rq_queue=jobs/sp/queue/done
+mkdir -p "$rq_dir" "$rq_queue"
+for k in 1 2 3 4 5 6 7 8 9 10; do
+    set -- $(rq_level $k)
+    rq_put 3d C records/elcentro-1940-ns.rec "$1" "$2" 0 "$(awk "BEGIN { print 0.05 + 0.002 * $2 }")" 0.1 1 1
+    printf 'model = 3d\nstate = C\n' >"$rq_queue/$id.job"
+    rq_put 3d C records/elcentro-1940-ns.rec "$1" "$2" 300 0.199 0.1 1 1
+    printf 'model = 3d\nstate = C\n' >"$rq_queue/$id.job"
+done
+rq reduce sp >out 2>err
+check "reduce: exit 0" [ $? -eq 0 ]
+check "two State C curves, one per speed" grep -q "2 State C curves" out
+col() { tr -d '\r' <results/sp/thresholds.csv | awk -F, -v want="$1" '
+    NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    $h["row_type"] == "record" && $h["index"] == "max_qp" && $h["limit"] == "0.2" && $h["speed_kmh"] == want {
+        printf "%s|%.1f\n", $h["status"], $h["pga_gal"] }'; }
+check "thresholds.csv: at rest, Q/P 0.20 reached at 75.0 gal (its own curve)" [ "$(col 0)" = "reached|75.0" ]
+check "... at 300 km/h not reached" [ "$(col 300 | cut -d'|' -f1)" = "not reached" ]
+gov() { tr -d '\r' <results/sp/thresholds.csv | awk -F, -v want="$1" '
+    NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    $h["row_type"] == "governing" && $h["index"] == "max_qp" && $h["limit"] == "0.2" && $h["speed_kmh"] == want {
+        print $h["status"] "|" $h["warning_threshold"] }'; }
+check "a governing row per speed: at rest reached, the warning threshold" [ "$(gov 0)" = "reached|yes" ]
+check "... at 300 km/h: not reached, its own warning row" [ "$(gov 300)" = "not reached|yes" ]
+check "no crossing at the merged curve's 69.9 gal anywhere" sh -c "! grep -q ',69\.88' results/sp/thresholds.csv"
+check "the report names the speed of each set's thresholds" \
+    sh -c "grep -q 'State C at 300 km/h' results/sp/report.html && grep -q 'State C at rest' results/sp/report.html"
+done_testing
