@@ -98,7 +98,7 @@ check "two tracks: the report's Table 6 names each track" \
 check "two tracks: the superposition table's rows name their track" \
     sh -c "grep -Eq '( %|—)</td><td>track=fe</td></tr>' results/tr/report.html && grep -Eq '( %|—)</td><td>track=lumped</td></tr>' results/tr/report.html"
 check "two tracks: the headline's two sets read apart (', track=fe' and ', track=lumped')" \
-    sh -c "grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=fe:' results/tr/report.html && grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=lumped:' results/tr/report.html"
+    sh -c "grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=fe, State C at rest:' results/tr/report.html && grep -q '<p class=\"verdict\">model 3d, parameters (the model&#39;s default), track=lumped, State C at rest:' results/tr/report.html"
 check "... and so do the summary's lines" \
     sh -c "grep -q 'warning threshold (State C, Q/P 0.20, track=fe)' tr.out && grep -q 'warning threshold (State C, Q/P 0.20, track=lumped)' tr.out"
 # vertical shaking on A and C: B (no earthquake) carries no vertical option, yet is the B
