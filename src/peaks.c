@@ -100,6 +100,27 @@ int peaks_write_file(const char *path, const struct peaks *p, const struct peaks
     return textfile_commit(&out);
 }
 
+/* a text cell with csv_put_text's formula-injection apostrophe undone */
+static const char *text_cell(const char *s)
+{
+    return s[0] == '\'' && s[1] && strchr("=+-@\t\r", s[1]) ? s + 1 : s;
+}
+
+int peaks_identity_from_csv_row(const struct csv_table *t, size_t row, char *params,
+                                size_t params_size, char *seed, size_t seed_size, char *options,
+                                size_t options_size)
+{
+    const char *cp = csv_cell(t, row, csv_column(t, "params"));
+    const char *cs = csv_cell(t, row, csv_column(t, "seed"));
+    const char *co = csv_cell(t, row, csv_column(t, "options"));
+    if (!cp || !cs || !co)
+        return 0;
+    snprintf(params, params_size, "%s", text_cell(cp));
+    snprintf(seed, seed_size, "%s", text_cell(cs));
+    snprintf(options, options_size, "%s", text_cell(co));
+    return 1;
+}
+
 int peaks_from_csv_row(struct peaks *p, const struct csv_table *t, size_t row)
 {
     peaks_init(p);
@@ -110,9 +131,7 @@ int peaks_from_csv_row(struct peaks *p, const struct csv_table *t, size_t row)
             continue;
         char *field = (char *)p + col->offset;
         if (col->kind == PEAKS_TEXT) {
-            /* undo the formula-injection apostrophe of csv_put_text */
-            if (s[0] == '\'' && strchr("=+-@\t\r", s[1]) && s[1])
-                s++;
+            s = text_cell(s);
             snprintf(field, col->size, "%s", s);
             if (!strcmp(col->name, "status") && strcmp(s, "ok") && strcmp(s, "lifted") && strcmp(s, "derailed"))
                 return error_input(t->path, t->row_line[row], "column status: '%s' is not ok, lifted or derailed", s);

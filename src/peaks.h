@@ -101,5 +101,11 @@ extern const int peaks_column_count;
 /* Fill p from one CSV row (cells in header order); unknown columns ignored. */
 struct csv_table;
 int peaks_from_csv_row(struct peaks *p, const struct csv_table *t, size_t row);
+/* The identity columns (params, seed, options) of a row peaks_write_identified_row wrote:
+ * 1 and the three copied, or 0 when the row has none of them (a result file of 0.4 and
+ * before). */
+int peaks_identity_from_csv_row(const struct csv_table *t, size_t row, char *params,
+                                size_t params_size, char *seed, size_t seed_size, char *options,
+                                size_t options_size);
 
 #endif

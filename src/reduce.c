@@ -134,6 +134,10 @@ static int read_result(const char *path, const char *stem, struct reduce_row *ro
     rc = peaks_from_csv_row(&row->p, &t, 0);
     if (rc < 0)
         goto done;
+    /* the job file, when the queue has it, names them again (read_job_keys) */
+    row->identity_known = peaks_identity_from_csv_row(&t, 0, row->params, sizeof row->params,
+                                                      row->seed, sizeof row->seed, row->options,
+                                                      sizeof row->options);
     long line = t.row_line[0];
     struct peaks *p = &row->p;
     if (strcmp(p->job_id, stem) != 0) {
@@ -180,17 +184,18 @@ static int read_job_keys(struct reduce_row *row, const char *queue_dir, char **s
         int rc = kvfile_read(&kv, path);
         if (rc < 0)
             return rc;
-        const char *v = NULL;
-        if (kvfile_get_string(&kv, "params", &v, 0) == 0)
-            snprintf(row->params, sizeof row->params, "%s", v);
-        v = NULL;
-        if (kvfile_get_string(&kv, "seed", &v, 0) == 0)
-            snprintf(row->seed, sizeof row->seed, "%s", v);
+        const char *v = "";
+        kvfile_get_string(&kv, "params", &v, 0);
+        snprintf(row->params, sizeof row->params, "%s", v);
+        v = "";
+        kvfile_get_string(&kv, "seed", &v, 0);
+        snprintf(row->seed, sizeof row->seed, "%s", v);
         rc = job_options(&kv, path, row->options, sizeof row->options);
         kvfile_release(&kv);
         if (rc < 0)
             return rc;
         *found = strcmp(subs[i], "stale") ? 1 : 2;
+        row->identity_known = 1;
         return RQ_OK;
     }
     return RQ_OK;
@@ -246,6 +251,7 @@ static int add_missing(struct reduce_set *s, struct queued *q, const char *path)
     snprintf(row.p.record, sizeof row.p.record, "%s", record);
     snprintf(row.params, sizeof row.params, "%s", params ? params : "");
     snprintf(row.seed, sizeof row.seed, "%s", seed ? seed : "");
+    row.identity_known = 1;
     const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
     snprintf(row.p.job_id, sizeof row.p.job_id, "%.*s", (int)strcspn(base, "."), base);
     row.p.pga_gal = !isnan(pga_gal) ? pga_gal : pga_g * REDUCE_GAL_PER_G;
@@ -429,6 +435,12 @@ int reduce_check_unique(const struct reduce_set *s, const char *jobs_dir)
 {
     for (size_t i = 1; i < s->count; i++) {
         const struct reduce_row *a = &s->rows[i - 1], *b = &s->rows[i];
+        if (same_job(a, b) && !(a->identity_known && b->identity_known))
+            return error_input(jobs_dir, 0, "results %s and %s cannot be told apart: their job "
+                               "files are not in the campaign's queue and their result files, "
+                               "written before version 0.5, do not name their params, seed and "
+                               "solver options; reduce the campaign from its project ('railquake "
+                               "reduce NAME' there)", a->p.job_id, b->p.job_id);
         if (same_job(a, b))
             return error_input(jobs_dir, 0, "results %s and %s are the same job (%s, %s, %g g%s%s) "
                                "planned from inputs that changed between two plans (the older one put back "

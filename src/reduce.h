@@ -27,6 +27,10 @@ struct reduce_row {
      * "key=value" words: campaigns with several values of an option are several
      * vehicles or solvers, never one curve. "" when none or unknown. */
     char options[256];
+    /* 1 when params, seed and options are known: from its job file in the queue, or from
+     * the result file's own columns (written since 0.5); 0 for an older result file
+     * reduced without its queue (an archived results directory) */
+    int identity_known;
 };
 
 struct reduce_set {
