@@ -582,7 +582,9 @@ static void pair_row(FILE *fp, const struct superposition_pair *p)
 {
     fputs("<tr><td>", fp);
     record_label(fp, p->a->p.record);
-    fprintf(fp, "</td><td>%.1f</td><td>%.0f</td>", p->a->p.pga_gal, p->a->p.speed_kmh);
+    fprintf(fp, "</td><td>%.1f</td><td>%.0f</td><td>", p->a->p.pga_gal, p->a->p.speed_kmh);
+    html(fp, p->a->seed[0] ? p->a->seed : "\xe2\x80\x94");   /* the irregularity sample of A and B */
+    fputs("</td>", fp);
     const double v[] = {
         p->a->p.max_qp, p->b->p.max_qp, p->c->p.max_qp, p->qp_b_plus_c, p->qp_abs_err,
         p->a->p.max_unloading, p->b->p.max_unloading, p->c->p.max_unloading, p->un_b_plus_c,
@@ -666,7 +668,7 @@ static void section_superposition(FILE *fp, const struct report_input *in)
         fputs(" the paper's Table 6 alone.</p>\n", fp);
     } else {
         fputs("<table><tr><th>record</th><th>PGA (gal)</th><th>speed (km/h)</th>"
-              "<th>Q/P A</th><th>B</th><th>C</th><th>B + C</th><th>|A &minus; (B + C)|</th>"
+              "<th>seed</th><th>Q/P A</th><th>B</th><th>C</th><th>B + C</th><th>|A &minus; (B + C)|</th>"
               "<th>rel.</th><th>&Delta;P/P A</th><th>B</th><th>C</th><th>B + C</th>"
               "<th>|A &minus; (B + C)|</th><th>rel.</th><th>options (track, ...)</th></tr>\n", fp);
         for (size_t i = 0; i < sp->npairs && i < REPORT_MAX_PAIRS; i++)
@@ -677,7 +679,8 @@ static void section_superposition(FILE *fp, const struct report_input *in)
                         "<a href=\"superposition.csv\">superposition.csv</a>.</p>\n",
                     REPORT_MAX_PAIRS, sp->npairs);
         figure(fp, in->fig, FIGURE_SUPERPOSITION, "fig-superposition",
-               "Each point is one record, PGA and speed; on the dashed line A = B + C.");
+               "Each point is one record, PGA, speed and irregularity seed; on the dashed "
+               "line A = B + C.");
     }
     fputs("<h3>Table 6 of the paper, and ours</h3>\n", fp);
     fputs("<p>The paper's Table 6 is for El Centro at 0.1 g; its ranges run from 0 to the "

@@ -34,6 +34,8 @@ cp -R results/ar arch/ar
 check "the archived copy, reduced from another directory: exit 0" [ $? -eq 0 ]
 check "... superposition pairs each seed's A with its own B: 2 rows of seeds 1 and 2" \
     [ "$(tr -d '\r' <arch/ar/superposition.csv | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { print $h["seed"] }' | sort | tr '\n' ' ')" = "1 2 " ]
+check "... the report's superposition table names each row's seed" \
+    sh -c "grep -q '<th>speed (km/h)</th><th>seed</th>' arch/ar/report.html && grep -q '<td>100</td><td>1</td>' arch/ar/report.html && grep -q '<td>100</td><td>2</td>' arch/ar/report.html"
 rq reduce ar >/dev/null 2>&1
 check "... the same peaks.csv as the project's own reduce" cmp -s arch/ar/peaks.csv results/ar/peaks.csv
 # the same results as version 0.4 wrote them: no identity columns
