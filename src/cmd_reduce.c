@@ -220,9 +220,10 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
         printf("%zu results under old all-hex IDs left out (plan and run the campaign again:"
                " its jobs now have 'j' IDs)\n", s->old_ids);
     if (s->queue_failed || s->queue_unfinished)
-        error_warn("%zu jobs of %s failed and %zu are not done: their levels are missing from "
-                   "the curves ('railquake status %s')", s->queue_failed, p->name,
-                   s->queue_unfinished, p->name);
+        error_warn("%zu job%s of %s failed and %zu %s not done: their levels are missing from "
+                   "the curves ('railquake status %s')", s->queue_failed,
+                   s->queue_failed == 1 ? "" : "s", p->name, s->queue_unfinished,
+                   s->queue_unfinished == 1 ? "is" : "are", p->name);
     for (size_t i = 0; i < t->count; i++) {
         const struct threshold_row *g = &t->rows[i];
         if (!g->warning)
@@ -471,6 +472,13 @@ int cmd_reduce(int argc, char **argv)
                           : set.stale ? error_input(paths.jobs, 0, "no job results of the campaign: "
                                                     "the %zu here are of stale jobs (no longer in it); "
                                                     "run 'railquake run %s' first", set.stale, paths.name)
+                          : set.queue_failed ? error_input(paths.jobs, 0, "no job results: %zu "
+                                                           "job%s of the campaign failed and %zu "
+                                                           "%s not done ('railquake status %s' "
+                                                           "gives each failure's reason)",
+                                                           set.queue_failed, set.queue_failed == 1 ? "" : "s",
+                                                           set.queue_unfinished,
+                                                           set.queue_unfinished == 1 ? "is" : "are", paths.name)
                           : error_input(paths.jobs, 0, "no job results (*.csv); run 'railquake run "
                                         "%s' first", paths.name);
         earlier_report_note(&paths);

@@ -255,6 +255,8 @@ static int add_missing(struct reduce_set *s, struct queued *q, const char *path)
     const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
     snprintf(row.p.job_id, sizeof row.p.job_id, "%.*s", (int)strcspn(base, "."), base);
     row.p.pga_gal = !isnan(pga_gal) ? pga_gal : pga_g * REDUCE_GAL_PER_G;
+    s->queued_a += !strcmp(row.p.state, "A");
+    s->queued_b += !strcmp(row.p.state, "B");
     rc = push_row(&q->rows, &q->count, &q->alloc, &row);
     if (rc == RQ_OK && !strcmp(row.p.state, "C") && !isnan(row.p.pga_gal))
         rc = push_row(&s->missing, &s->n_missing, &s->missing_alloc, &row);

@@ -43,6 +43,7 @@ struct reduce_set {
                              * point (a replan after their manifest or params changed) */
     size_t queue_failed;    /* jobs in the queue's failed/: levels missing from curves */
     size_t queue_unfinished;/* jobs in pending/ or running/ */
+    size_t queued_a, queued_b;  /* State A and B jobs among those two (superposition.h) */
     /* The State C jobs among those, from their job files (keys, no peaks: pga_gal, model,
      * record, params, options): levels missing from their curves (threshold.h). */
     struct reduce_row *missing;

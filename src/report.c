@@ -646,6 +646,27 @@ static void table6_ours(FILE *fp, const struct superposition *sp)
     fputs("</table>\n", fp);
 }
 
+/* Why the superposition table is empty and what fills it: the campaign's own jobs when
+ * they failed or are not done, else a campaign with States A, B and C. */
+static void empty_superposition_note(FILE *fp, const struct superposition *sp)
+{
+    fputs("<p class=\"note\">The superposition table is empty: ", fp);
+    html(fp, sp->note);
+    if (sp->jobs_missing) {
+        fputs(". Run them (<code>railquake run NAME</code> resumes the campaign; "
+              "<code>railquake status NAME</code> gives each failure's reason), then reduce "
+              "again.</p>\n", fp);
+        return;
+    }
+    fputs(". To fill it, run the same records and PGA in States A, B and C at the same "
+          "speeds on the 3D model (<code>model = 3d</code>, <code>states = A, B, C</code>, "
+          "<code>speeds_kmh = ...</code>): ", fp);
+    report_put_shipped(fp, "paper3d");
+    fputs(" runs such a campaign, ", fp);
+    report_put_shipped(fp, "table6");
+    fputs(" the paper's Table 6 alone.</p>\n", fp);
+}
+
 static void section_superposition(FILE *fp, const struct report_input *in)
 {
     const struct superposition *sp = in->sp;
@@ -657,15 +678,7 @@ static void section_superposition(FILE *fp, const struct report_input *in)
                 "<a href=\"table6.csv\">table6.csv</a>).</p>\n",
             sp->count_a, sp->count_b, sp->count_c, sp->npairs);
     if (sp->npairs == 0) {
-        fputs("<p class=\"note\">The superposition table is empty: ", fp);
-        html(fp, sp->note);
-        fputs(". To fill it, run the same records and PGA in States A, B and C at the same "
-              "speeds on the 3D model (<code>model = 3d</code>, <code>states = A, B, C</code>, "
-              "<code>speeds_kmh = ...</code>): ", fp);
-        report_put_shipped(fp, "paper3d");
-        fputs(" runs such a campaign, ", fp);
-        report_put_shipped(fp, "table6");
-        fputs(" the paper's Table 6 alone.</p>\n", fp);
+        empty_superposition_note(fp, sp);
     } else {
         fputs("<table><tr><th>record</th><th>PGA (gal)</th><th>speed (km/h)</th>"
               "<th>seed</th><th>Q/P A</th><th>B</th><th>C</th><th>B + C</th><th>|A &minus; (B + C)|</th>"

@@ -202,15 +202,23 @@ int superposition_compute(struct superposition *sp, const struct reduce_set *s)
     build_summary(sp);
     if (sp->nsummary > 1)
         qsort(sp->summary, sp->nsummary, sizeof *sp->summary, summary_cmp);
-    if (sp->count_a == 0)
+    /* jobs of the campaign that failed or are not done are not missing from it */
+    sp->jobs_missing = sp->npairs == 0 && (s->queued_a || s->queued_b);
+    if (sp->count_a == 0 && s->queued_a)
+        snprintf(sp->note, sizeof sp->note,
+                 "no State A (running train under the earthquake) results: the campaign's "
+                 "%zu State A job%s failed or %s not done ('railquake status' says which)",
+                 s->queued_a, s->queued_a == 1 ? "" : "s", s->queued_a == 1 ? "is" : "are");
+    else if (sp->count_a == 0)
         snprintf(sp->note, sizeof sp->note,
                  "no State A (running train under the earthquake) results: the 3D runs "
                  "of States A and B are not in this campaign, so A against B + C cannot be checked");
     else if (sp->npairs == 0)
         snprintf(sp->note, sizeof sp->note,
                  "%zu State A results, but none has both a State B run (same speed) and a "
-                 "State C run (same record and PGA) of the same model and parameters",
-                 sp->count_a);
+                 "State C run (same record and PGA) of the same model and parameters%s",
+                 sp->count_a, s->queued_b ? "; State B jobs of the campaign failed or are not "
+                                            "done ('railquake status' says which)" : "");
     return RQ_OK;
 }
 

@@ -44,6 +44,7 @@ struct superposition {
     size_t nsummary;
     size_t count_a, count_b, count_c;
     char note[256];                 /* why the table is empty, or "" */
+    int jobs_missing;               /* 1: because State A or B jobs failed or are not done */
 };
 
 int superposition_compute(struct superposition *sp, const struct reduce_set *s);

@@ -54,6 +54,24 @@ if [ "$have_gnuplot" = 1 ]; then
     check "  nor in the figure" sh -c "! grep -q 'Shinkansen\|the paper 50 gal' results/syn/fig_qp_vs_pga.svg"
 fi
 
+# State A and B jobs of the campaign that failed: the empty superposition says so (not
+# that the campaign has no such runs) and what to do; a campaign whose every job failed
+# says that, not "run it first"
+levels fa records/elcentro-1940-ns.rec 0.004
+mkdir -p jobs/fa/queue/failed
+printf 'model = 3d\nstate = A\nrecord = records/elcentro-1940-ns.rec\npga_g = 0.05\nspeed_kmh = 300\nseed = 1\n' >jobs/fa/queue/failed/j00000000000fa01.job
+printf 'model = 3d\nstate = B\nspeed_kmh = 300\nseed = 1\n' >jobs/fa/queue/failed/j00000000000fa02.job
+rq reduce fa >/dev/null 2>&1
+tr -d '\n' <results/fa/report.html >fa.html
+check "failed A and B jobs: the empty superposition names them and 'railquake status'" \
+    grep -q "The superposition table is empty: no State A (running train under the earthquake) results: the campaign&#39;s 1 State A job failed or is not done (&#39;railquake status&#39; says which). Run them" fa.html
+check "... and does not ask for a campaign with states = A, B, C" sh -c "! grep -q 'To fill it, run the same records' fa.html"
+mkdir -p jobs/ff/queue/failed results/ff/jobs
+cp jobs/fa/queue/failed/*.job jobs/ff/queue/failed/
+rq reduce ff >ff.out 2>ff.err
+check "every job failed: exit 2, 'no job results: 2 jobs of the campaign failed', not 'run it first'" \
+    sh -c "[ $? -eq 2 ] && grep -q \"no job results: 2 jobs of the campaign failed and 0 are not done ('railquake status ff'\" ff.err && ! grep -q 'first' ff.err"
+
 # State C at two speeds and two parameter sets: a curve per speed, a dash per set.
 levels sp records/elcentro-1940-ns.rec 0.004 0
 levels sp records/elcentro-1940-ns.rec 0.005 300
