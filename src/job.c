@@ -313,6 +313,9 @@ static int job_common(struct job *job)
                            "duration_s = %g must be in (0, %g] s", job->duration_s, JOB_MAX_DURATION_S);
     if ((rc = kvfile_get_long(kv, "seed", &job->seed, 0)) < 0)
         return rc;
+    if (job->seed < 0)      /* it seeds a 64-bit generator: -1 would be 2^64 - 1 */
+        return error_input(kv->path, kvfile_find(kv, "seed")->line,
+                           "seed = %ld must be a whole number >= 0", job->seed);
     const char *ignored;
     kvfile_get_string(kv, "out", &ignored, 0);     /* output keys: marked as known */
     kvfile_get_string(kv, "history", &ignored, 0);

@@ -225,6 +225,8 @@ check "model 2d: state B is bad input (exit 2) naming model 3d" \
     sh -c "'$RQ_BIN' solve model=2d record=sine:5:2 pga_g=0.05 state=B >/dev/null 2>e2; [ \$? -eq 2 ] && grep -q 'state B: model 2d is the stationary train.*model 3d' e2"
 check "... a speed (speed_kmh=300) too" \
     sh -c "'$RQ_BIN' solve model=2d record=sine:5:2 pga_g=0.05 speed_kmh=300 >/dev/null 2>e2; [ \$? -eq 2 ] && grep -q 'speed_kmh = 300: model 2d' e2"
+check "a negative seed (it seeds a 64-bit generator): exit 2" \
+    sh -c "'$RQ_BIN' solve model=3d state=B speed_kmh=300 duration_s=0.1 seed=-1 >/dev/null 2>e3; [ \$? -eq 2 ] && grep -q 'seed = -1 must be a whole number >= 0' e3"
 check "... and a seed" \
     sh -c "'$RQ_BIN' solve model=2d record=sine:5:2 pga_g=0.05 seed=3 >/dev/null 2>e2; [ \$? -eq 2 ] && grep -q 'seed: model 2d has no track irregularity' e2"
 check "... a campaign with states = A, B, C on model 2d: plan refuses it at the states line" \
