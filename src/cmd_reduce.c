@@ -318,8 +318,15 @@ static int reduce_option(const struct cli *c, int opt, const char *arg, struct r
     case OPT_QP_LIMITS:
         return cli_check(c, threshold_parse_limits(arg, "--qp-limits", ro->lim.qp, &ro->lim.nqp));
     case OPT_UNLOADING_LIMITS:
-        return cli_check(c, threshold_parse_limits(arg, "--unloading-limits", ro->lim.unloading,
-                                                   &ro->lim.nunloading));
+        if ((rc = threshold_parse_limits(arg, "--unloading-limits", ro->lim.unloading,
+                                         &ro->lim.nunloading)) < 0)
+            return cli_check(c, rc);
+        /* (Pbar - P) / Pbar is 1 at P = 0, the wheel off the rail: a limit above never reads */
+        if (ro->lim.unloading[ro->lim.nunloading - 1] > 1)
+            return cli_check(c, error_input("command line", 0, "--unloading-limits: %g is above "
+                                            "1, the complete unloading (P = 0) that dP/P cannot "
+                                            "exceed", ro->lim.unloading[ro->lim.nunloading - 1]));
+        return RQ_OK;
     case OPT_REFINE:
         ro->refine = 1;
         return RQ_OK;

@@ -51,6 +51,9 @@ rq reduce f --bootstrap 2.5 >/dev/null 2>&1
 check "--bootstrap 2.5: exit 2" [ $? -eq 2 ]
 rq reduce f --bootstrap 5 >/dev/null 2>err
 check "--bootstrap 5: exit 2, too few resamples for a band" sh -c "[ $? -eq 2 ] && grep -q 'too few resamples' err"
+rq reduce f --unloading-limits 0.5,2 >/dev/null 2>err
+check "--unloading-limits 2: exit 2, dP/P cannot exceed 1 (the wheel off the rail)" \
+    sh -c "[ $? -eq 2 ] && grep -q 'is above 1, the complete unloading' err"
 # threshold bases (threshold.h): every basis in thresholds.csv, --basis for the headline
 tr -d '\r' <results/f/thresholds.csv >thr.csv
 check "thresholds.csv names every basis" \
