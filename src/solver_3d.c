@@ -407,10 +407,13 @@ static int read_keys(struct job *job, struct keys3d *k)
     double factor = 0;
     if ((rc = solver_keys_vertical(job, NULL, NULL, &src, &factor)) < 0)
         return rc;
+    const struct kv_entry *st = kvfile_find(kv, "state");
     if (!k->earthquake && isnan(job->duration_s) && isnan(k->track_length_m))
-        return error_input(kv->path, 0, "state B needs duration_s or track_length_m");
+        return error_input(kv->path, st ? st->line : 0, "state B on model 3d has no motion to "
+                           "end the run: give duration_s or track_length_m (in a campaign "
+                           "duration_s or solver.track_length_m)");
     if (!k->earthquake && isnan(job->duration_s) && !(job->speed_kmh > 0))
-        return error_input(kv->path, 0, "track_length_m needs speed_kmh > 0");
+        return error_input(kv->path, st ? st->line : 0, "track_length_m needs speed_kmh > 0");
     return RQ_OK;
 }
 

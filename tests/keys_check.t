@@ -231,6 +231,8 @@ check "... and a seed" \
     sh -c "'$RQ_BIN' solve model=2d record=sine:5:2 pga_g=0.05 seed=3 >/dev/null 2>e2; [ \$? -eq 2 ] && grep -q 'seed: model 2d has no track irregularity' e2"
 check "... a campaign with states = A, B, C on model 2d: plan refuses it at the states line" \
     plan_refused abc 'name = abc\nmodel = 2d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B, C\nspeeds_kmh = 200\n' "^jobs/abc.campaign:5: .*state A: model 2d"
+check "... a 3D campaign with State B and no duration_s: at the states line, naming solver.track_length_m" \
+    plan_refused nb 'name = nb\nmodel = 3d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B\nspeeds_kmh = 300\n' "^jobs/nb.campaign:5: .*state B on model 3d has no motion to end the run: .*solver.track_length_m"
 check "... a 3D campaign with states = A and no speed: at the states line" \
     plan_refused a3 'name = a3\nmodel = 3d\nrecords = sine:5:2\npga_g = 0.05\nstates = A\n' "^jobs/a3.campaign:5: .*state A on model 3d is the train running"
 check "model 3d: state A at rest (no speed) is bad input" \
