@@ -44,13 +44,16 @@ static int same_set_for_b(const struct reduce_row *b, const struct reduce_row *a
     return !strcmp(b->p.model, a->p.model) && !strcmp(b->params, a->params) && !strcmp(ob, oa);
 }
 
+/* The C of an A: the same record and PGA at rest (the paper's State C), else on the
+ * smooth track at A's own speed; never at a third speed. */
 static const struct reduce_row *find_c(const struct reduce_set *s, const struct reduce_row *a)
 {
     const struct reduce_row *best = NULL;
     for (size_t i = 0; i < s->count; i++) {
         const struct reduce_row *r = &s->rows[i];
         if (strcmp(r->p.state, "C") || !same_set(r, a) || strcmp(r->p.record, a->p.record) ||
-            !same_level(r->p.pga_gal, a->p.pga_gal))
+            !same_level(r->p.pga_gal, a->p.pga_gal) ||
+            (r->p.speed_kmh != 0.0 && !same_level(r->p.speed_kmh, a->p.speed_kmh)))
             continue;
         if (!best || (r->p.speed_kmh == 0.0 && best->p.speed_kmh != 0.0))
             best = r;

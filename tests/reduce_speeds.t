@@ -38,4 +38,20 @@ check "... at 300 km/h: not reached, its own warning row" [ "$(gov 300)" = "not 
 check "no crossing at the merged curve's 69.9 gal anywhere" sh -c "! grep -q ',69\.88' results/sp/thresholds.csv"
 check "the report names the speed of each set's thresholds" \
     sh -c "grep -q 'State C at 300 km/h' results/sp/report.html && grep -q 'State C at rest' results/sp/report.html"
+# superposition: an A is paired with the C of its record and PGA at rest, else at its own
+# speed, never at a third one
+rq_dir=results/tc/jobs rq_queue=jobs/tc/queue/done
+mkdir -p "$rq_dir" "$rq_queue"
+set -- $(rq_level 5)
+rq_put 3d A records/elcentro-1940-ns.rec "$1" "$2" 300 0.4 0.3 1 1
+rq_put 3d B "" 0 0 300 0.2 0.1 "" ""
+rq_put 3d C records/elcentro-1940-ns.rec "$1" "$2" 100 0.1 0.1 1 1
+printf 'model = 3d\nstate = C\n' >"$rq_queue/$id.job"
+rq reduce tc >/dev/null 2>&1
+check "A at 300 km/h, C only at 100 km/h: no pair" [ "$(tr -d '\r' <results/tc/superposition.csv | wc -l)" -eq 1 ]
+rq_put 3d C records/elcentro-1940-ns.rec "$1" "$2" 300 0.15 0.1 1 1
+printf 'model = 3d\nstate = C\n' >"$rq_queue/$id.job"
+rq reduce tc >/dev/null 2>&1
+check "... and a C at 300 km/h: paired with it (B + C = 0.35)" \
+    sh -c "tr -d '\r' <results/tc/superposition.csv | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[\$i] = i; next } { n++; if (\$h[\"qp_b_plus_c\"] != 0.35) bad = 1 } END { exit bad || n != 1 }'"
 done_testing
