@@ -62,6 +62,12 @@ void report_put_set_name(FILE *fp, const char *model, const char *params, const 
 /* "State C", on the 3D model "State C at rest", or "State C at 300 km/h". */
 void report_put_state_c(FILE *fp, const char *model, double speed_kmh);
 
+/* A figure of the set, framed, with its caption, or the note why it was not drawn. */
+void report_put_figure(FILE *fp, const struct figure_set *f, enum figure_id id, const char *anchor,
+                       const char *caption);
+/* The superposition section (report_superposition.c). */
+void report_superposition_write(FILE *fp, const struct superposition *sp, const struct figure_set *fig);
+
 void report_write_html(FILE *fp, const struct report_input *in);
 
 #endif
