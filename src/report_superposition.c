@@ -114,8 +114,16 @@ void report_superposition_write(FILE *fp, const struct superposition *sp, const 
                 "irregularity only; C: stationary, earthquake only. Results: %zu A, %zu B, "
                 "%zu C; %zu complete A, B, C sets "
                 "(<a href=\"superposition.csv\">superposition.csv</a>, "
-                "<a href=\"table6.csv\">table6.csv</a>).</p>\n",
-            sp->count_a, sp->count_b, sp->count_c, sp->npairs);
+                "<a href=\"table6.csv\">table6.csv</a>).", sp->count_a, sp->count_b,
+            sp->count_c, sp->npairs);
+    if (sp->npairs > 0 && sp->count_a > sp->npairs)
+        fprintf(fp, " <b>%zu State A result%s no B of %s speed and seed or no C of %s record "
+                    "and PGA: %s in neither table.</b>", sp->count_a - sp->npairs,
+                sp->count_a - sp->npairs == 1 ? " has" : "s have",
+                sp->count_a - sp->npairs == 1 ? "its" : "their",
+                sp->count_a - sp->npairs == 1 ? "its" : "their",
+                sp->count_a - sp->npairs == 1 ? "it is" : "they are");
+    fputs("</p>\n", fp);
     if (sp->npairs == 0) {
         empty_superposition_note(fp, sp);
     } else {

@@ -54,4 +54,8 @@ printf 'model = 3d\nstate = C\n' >"$rq_queue/$id.job"
 rq reduce tc >/dev/null 2>&1
 check "... and a C at 300 km/h: paired with it (B + C = 0.35)" \
     sh -c "tr -d '\r' <results/tc/superposition.csv | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[\$i] = i; next } { n++; if (\$h[\"qp_b_plus_c\"] != 0.35) bad = 1 } END { exit bad || n != 1 }'"
+rq_put 3d A records/elcentro-1940-ns.rec "$1" "$2" 200 0.4 0.3 1 1
+rq reduce tc >/dev/null 2>&1
+check "an A at 200 km/h without a B there: the report says it is in neither table" \
+    grep -q "1 State A result has no B of its speed and seed or no C of its record and PGA: it is in neither table" results/tc/report.html
 done_testing
