@@ -175,6 +175,7 @@ int cmd_record(int argc, char **argv)
                     near);
     else
         error_input("command line", 0, "expected 'record info'");
-    fputs(usage, stderr);
+    const struct cli hint = {.verb = "record", .usage = usage};   /* the synopsis, as every verb */
+    cli_hint(&hint);
     return RQ_ERR_INPUT;
 }

@@ -84,6 +84,9 @@ check "--quiet=yes: takes no argument" sh -c "head -n 1 '$err' | grep -q 'takes 
 rq rn j >/dev/null 2>"$err"
 check "verb rn: exit 2" [ $? -eq 2 ]
 check "  did you mean 'run'?" grep -q "unknown verb 'rn' (did you mean 'run'?)" "$err"
+rq record inf x >/dev/null 2>"$err"
+check "record inf: exit 2, did you mean 'record info', then the synopsis alone (6 lines in all)" \
+    sh -c "[ $? -eq 2 ] && grep -q \"unknown 'record inf' (did you mean 'record info'?)\" '$err' && [ \$(wc -l <'$err') -eq 6 ] && tail -n 1 '$err' | grep -q \"See 'railquake help record'\""
 rq solve model=2d record=sine:5:2 --ot x.csv >/dev/null 2>"$err"
 check "--ot: did you mean '--out'?" grep -q "did you mean '--out'?" "$err"
 rq solve model=2d record=sine:5:2 -out x.csv >/dev/null 2>"$err"
