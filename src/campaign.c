@@ -511,14 +511,25 @@ static int grid_size(const struct campaign *c, const struct campaign_axis *axes,
     return RQ_OK;
 }
 
+/* 1 when every state of the campaign is the 3D model's State B: no motion (campaign.h). */
+static int only_state_b(const struct campaign *c)
+{
+    const struct campaign_axis *st = axis_named(c, "state", NULL);
+    int only = st && st->count > 0 && !strcmp(c->model, "3d");
+    for (size_t v = 0; only && v < st->count; v++)
+        only = !strcmp(st->values[v], "B");
+    return only;
+}
+
 static int check_grid(struct campaign *c, const struct kvfile *kv)
 {
     const struct kv_entry *g = kvfile_find(kv, "pga_g"), *gal = kvfile_find(kv, "pga_gal");
-    if (!kvfile_find(kv, "records"))
+    int motion = !only_state_b(c);     /* a State B campaign has no record or PGA */
+    if (motion && !kvfile_find(kv, "records"))
         return error_input(c->path, 0, "missing key 'records'");
     if (g && gal)
         return error_input(c->path, gal->line, "give pga_g or pga_gal, not both");
-    if (!g && !gal)
+    if (motion && !g && !gal)
         return error_input(c->path, 0, "missing key 'pga_g' (or 'pga_gal')");
     int rc = build_blocks(c);
     if (rc < 0 || c->n_blocks == 0)

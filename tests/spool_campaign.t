@@ -67,6 +67,13 @@ rq plan jobs/b3.campaign >o 2>e
 check "3D: records.B is refused (exit 2, FILE:LINE: a State B job has no record)" \
     sh -c "[ $? -eq 2 ] && grep -qF 'jobs/b3.campaign:5: error: records.B: on the 3D model a State B job has no record' e && [ ! -e jobs/b3 ]"
 
+# a 3D campaign of State B alone (the irregular track at speed, no earthquake) needs no
+# records or PGA: its jobs have neither
+printf 'model = 3d\nstates = B\nspeeds_kmh = 100, 200\nseeds = 1, 2\nduration_s = 0.2\n' >jobs/bonly.campaign
+rq plan jobs/bonly.campaign >o 2>e
+check "3D State B alone, no records or pga_g: plans its 4 jobs (speeds x seeds)" \
+    sh -c "[ $? -eq 0 ] && [ \$(ls jobs/bonly/queue/pending | wc -l) -eq 4 ] && ! grep -q '^record\|^pga' jobs/bonly/queue/pending/*.job"
+
 rq plan jobs/none.campaign >o 2>e
 check "a missing campaign file: exit 2 naming it" sh -c "[ $? -eq 2 ] && grep -q 'jobs/none.campaign: error: cannot open' e"
 rq run nosuch >o 2>e
