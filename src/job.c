@@ -1,5 +1,6 @@
 /* job.c — job keys, common-key validation, and the job ID hash. */
 #include "job.h"
+#include "datadir.h"
 #include "error.h"
 #include "record.h"
 #include "record_spec.h"
@@ -89,11 +90,13 @@ int job_compute_id(struct job *job)
         return rc;
     /* the motion's own file: a manifest (its cut, units, dt) or a stochastic site; read
      * as given (a manifest found only on the search path is not hashed) */
-    char site[4096];
+    char site[4096], beside[4200];
     if (job->record && record_spec_is_manifest(job->record) && (rc = hash_file(&h, job->record, 0)) < 0)
         return rc;
+    /* a site is found beside the program too, as the run finds it (stochastic.c): the
+     * same bytes give the same ID wherever they were found */
     if (job->record && stochastic_site(job->record, site, sizeof site) &&
-        (rc = hash_file(&h, site, 0)) < 0)
+        (rc = hash_file(&h, datadir_find(site, beside, sizeof beside), 0)) < 0)
         return rc;
     /* and the vertical component's manifest (solver.h solver_keys_vertical) */
     const struct kv_entry *vertical = kvfile_find(&job->keys, "vertical");

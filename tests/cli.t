@@ -136,8 +136,12 @@ check "the installed program solves from anywhere (PREFIX/share/railquake/models
     cmp -s "$RQ_TMP/x.csv" "$RQ_TMP/i.csv"
 mkdir -p "$RQ_TMP/elsewhere"
 (cd "$RQ_TMP/elsewhere" && "$RQ_TMP/root/usr/bin/railquake" solve model=2d pga_g=0.05 duration_s=1 \
-    record=stochastic:records/medium-soil.site:1 >/dev/null 2>"$err")
+    record=stochastic:records/medium-soil.site:1 --reproducible >"$RQ_TMP/s1.csv" 2>"$err")
 check "... and the demo's stochastic site from anywhere (PREFIX/share/railquake/records)" [ $? -eq 0 ]
+(cd "$RQ_TOP" && rq solve model=2d pga_g=0.05 duration_s=1 record=stochastic:records/medium-soil.site:1 \
+    --reproducible >"$RQ_TMP/s2.csv" 2>"$err")
+check "... the same bytes (and job ID) as the site found in the project: its content is hashed" \
+    cmp -s "$RQ_TMP/s1.csv" "$RQ_TMP/s2.csv"
 
 # install takes the shipped campaigns, not a local campaign's queue and journal beside them
 t=$RQ_TMP/tree
