@@ -352,8 +352,9 @@ static void test_stop_governed(void)
     FILE *fp = open_memstream(&buf, &len);
     threshold_write_csv(&t, fp);
     fclose(fp);
-    ok(buf && strstr(buf, ",stop_governed,stop_impacts,options\r\n") != NULL, "thresholds.csv: stop_governed column");
-    ok(buf && strstr(buf, ",yes,3,\r\n") != NULL && strstr(buf, ",no,0,\r\n") != NULL,
+    ok(buf && strstr(buf, ",stop_governed,stop_impacts,options,speed_kmh\r\n") != NULL,
+       "thresholds.csv: stop_governed column (and options, speed_kmh after it)");
+    ok(buf && strstr(buf, ",yes,3,,0\r\n") != NULL && strstr(buf, ",no,0,,0\r\n") != NULL,
        "thresholds.csv: yes for x, no for y");
     free(buf);
     threshold_release(&t);
