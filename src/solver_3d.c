@@ -5,36 +5,7 @@
  * States: A = irregular track + earthquake, B = irregular track only (a record given
  * to a B job is not applied: B has no earthquake), C = smooth track + earthquake (the
  * 3D counterpart of the stationary State C; speed 0 allowed, see model3d.h).
- * Job keys read here (besides the common ones of job.h: speed_kmh, seed, duration_s,
- * record, pga_g):
- *   params               model parameters (default models/crh-3d.params)
- *   irregularity_params  spectrum (default models/irregularity-class6.params)
- *   irregularity         on | off (default on in A and B, off in C)
- *   irregularity_scale   factor on the sample's amplitudes (default 1)
- *   irregularity_peak_mm scale each kind's sample to this largest |amplitude| (mm), or
- *                        none: the spectrum's own amplitudes (default: the spectrum
- *                        file's sample_peak_mm, the paper's +-4 mm in class 6)
- *   irregularity_ramp_m  fade-in length of the irregularity (default 20 m)
- *   track_length_m       run length when duration_s is not given (B without record)
- *   track                rigid | lumped | fe (default: the params file's; fe:
- *                        model3d_fe.h, CVODE only)
- *   integrator           cvode (default) | zhai;   rtol, atol, dt_s as solver_2d.c (atol
- *                        default 1e-8 m on the vehicle, RAIL_ATOL_FACTOR times it on the rails)
- *   sample_dt_s          interval of the index samples (default 5e-4 s)
- *   history_dt_s         interval of the --history rows (default 5e-3 s)
- *   sampling             knots (default) | exact, as solver_2d.c
- *   creep, dampers       on | off
- *   bump_stop            rubber | steel | none (default: the params file)
- *   wheel_profile, rail_profile, tread, relative_roll, valley_law  as solver_2d.c, but
- *                        wheel_profile a profile file only (the cone-and-flange wheel's
- *                        cone_* keys are the 2D params files')
- *   events               on (default) | off: CVODE restarts at contact and stop events
- *   max_order            CVODE's BDF order limit 1 ... 5 (default 2, MAX_ORDER_DEFAULT)
- *   initial_lateral_m    initial lateral offset of every wheelset (stability checks)
- *   vertical             a vertical record (manifest or file), scaled as the horizontal
- *                        one; or vertical_ratio, the vertical as R times the horizontal
- *                        (solver.h, as model 2d; default none; applied with the record,
- *                        so in States A and C)
+ * The job keys: solver_3d_keys.h.
  * Flow: params -> model -> irregularity sample (seed) -> record (A, C) -> static
  * equilibrium (KINSOL + KLU) -> CVODE/KLU (or Zhai) -> indices over the 8 wheels ->
  * peaks. max_qp_2m: the largest running mean of Q/P over 2 m of travel (2 / V seconds;
@@ -55,6 +26,7 @@
 #include "record.h"
 #include "sample_knots.h"
 #include "solver.h"
+#include "solver_3d_keys.h"
 #include "solver_3d_observe.h"
 #include "textfile.h"
 
@@ -88,16 +60,6 @@ struct run3d {
     struct sample_knots knots;      /* the last exact observations (sample_knots.h) */
 };
 
-struct keys3d {
-    const char *integrator, *params, *irr_params;
-    double rtol, atol, dt_s, sample_dt_s, history_dt_s, irr_scale, irr_ramp_m, track_length_m;
-    double initial_lateral_m, irr_peak_mm;   /* NAN with irr_peak_given: none */
-    int irr_peak_given;
-    int irregularity, earthquake, events;
-    const char *sampling;       /* knots | exact (solver.h) */
-    long max_order;     /* 0: MAX_ORDER_DEFAULT */
-    struct model3d_options opt;
-};
 
 /* ---- callbacks ------------------------------------------------------------------------ */
 
@@ -270,19 +232,6 @@ static int sample3d(double t, const double *y, void *user)
 
 /* ---- keys ------------------------------------------------------------------------------ */
 
-/* Tolerances per state kind (convergence: tests/test_model3d_numerics.c). The rails' sections
- * under the wheels (the lumped track's, displacements and velocities) take
- * RAIL_ATOL_FACTOR times model3d_scales' tolerances: at 300 km/h on the +-4 mm track their
- * vertical motion on the pads led the error estimate (every limiting state a rail's
- * vertical velocity or displacement), while 3e-7 m of rail height is 3e-3 of the wheel's
- * Hertz approach at the static load (~0.1 mm), 0.5 % of P. Then the wheelsets' spin
- * perturbation rates (pitch rates) led it: they take SPIN_ATOL_FACTOR times theirs, 3e-4
- * rad/s, 1.3e-3 m/s at the tread, a longitudinal creepage of 2e-5 at 300 km/h against the
- * ~1e-3 at which the creep force saturates. The vehicle's displacements take 1e-8 m:
- * with the contact in the rolled rail's frame (model3d_contact.c) 3e-8 m put max Delta P
- * / Pbar at rest under El Centro 0.05 g 8.7 % off the converged value (0.0606 against
- * 0.0558 at atol 1e-9), 1e-8 m 0.6 % (0.0561). */
-#define ATOL_DEFAULT_M 1e-8
 /* BDF order limit on the rigid and lumped tracks: 2, A-stable (integrator.h). At order 5
  * the rigid track's lightly damped contact modes ring: a 0.02 Hz sine of 0.05 g at rest
  * gave dP/P 0.1368 against 0.1239 at order 2 (the hand value; the lumped track gives 0.1239
@@ -323,105 +272,6 @@ static int sample3d(double t, const double *y, void *user)
 #define RAIL_ATOL_FACTOR 10.0
 #define SPIN_ATOL_FACTOR 10.0
 
-/* irregularity_peak_mm: a length > 0 (mm) or none; absent: the spectrum file's. */
-static int peak_key(struct kvfile *kv, struct keys3d *k)
-{
-    const char *v = NULL;
-    int rc = kvfile_get_string(kv, "irregularity_peak_mm", &v, 0);
-    if (rc < 0 || !v)
-        return rc < 0 ? rc : RQ_OK;
-    k->irr_peak_given = 1;
-    if (!strcmp(v, "none"))
-        return RQ_OK;
-    return solver_keys_positive(kv, "irregularity_peak_mm", &k->irr_peak_mm);
-}
-
-static int read_keys(struct job *job, struct keys3d *k)
-{
-    struct kvfile *kv = &job->keys;
-    int rc;
-    *k = (struct keys3d){.integrator = "cvode", .params = "models/crh-3d.params",
-                         .irr_params = "models/irregularity-class6.params",
-                         .rtol = 1e-6, .atol = ATOL_DEFAULT_M, .dt_s = 1e-5, .sample_dt_s = 5e-4,
-                         .history_dt_s = 5e-3, .irr_scale = 1.0, .irr_ramp_m = 20.0,
-                         .track_length_m = NAN, .irr_peak_mm = NAN, .events = 1, .sampling = "knots", .opt = {.dampers = 1, .creep = 1}};
-    const char *state = job->state ? job->state : "";
-    if (strcmp(state, "A") && strcmp(state, "B") && strcmp(state, "C"))
-        return error_input(kv->path, 0, "model 3d needs state A, B or C");
-    k->irregularity = strcmp(state, "C") != 0;
-    k->earthquake = strcmp(state, "B") != 0;
-    if (job->params)
-        k->params = job->params;
-    if ((rc = kvfile_get_string(kv, "integrator", &k->integrator, 0)) < 0 ||
-        (rc = kvfile_get_string(kv, "irregularity_params", &k->irr_params, 0)) < 0 ||
-        (rc = solver_keys_choice(kv, "track", model3d_track_names, 3, &k->opt.track)) < 0 ||
-        (rc = solver_keys_pair(kv, k->params, &k->opt.pair)) < 0 ||
-        (rc = solver_keys_choice(kv, "bump_stop", model3d_stop_names, 3, &k->opt.bump_stop)) < 0 ||
-        (rc = solver_keys_sampling(kv, k->integrator, &k->sampling)) < 0)
-        return rc;
-    if (k->opt.pair.wheel && !strcmp(k->opt.pair.wheel, "cone"))
-        return error_input(kv->path, kvfile_find(kv, "wheel_profile")->line,
-                           "wheel_profile = cone: the cone-and-flange wheel is the 2D model's (its "
-                           "cone_* keys are in the 2D params files); model 3d takes a profile file");
-    if (strcmp(k->integrator, "cvode") && strcmp(k->integrator, "zhai"))
-        return error_input(kv->path, kvfile_find(kv, "integrator")->line,
-                           "integrator '%s': expected cvode or zhai", k->integrator);
-    if ((rc = solver_keys_max_order(kv, &k->max_order)) < 0 ||
-        (rc = solver_keys_positive(kv, "rtol", &k->rtol)) < 0 ||
-        (rc = solver_keys_positive(kv, "atol", &k->atol)) < 0 ||
-        (rc = solver_keys_positive(kv, "dt_s", &k->dt_s)) < 0 ||
-        (rc = solver_keys_positive(kv, "sample_dt_s", &k->sample_dt_s)) < 0 ||
-        (rc = solver_keys_positive(kv, "history_dt_s", &k->history_dt_s)) < 0 ||
-        (rc = solver_keys_positive(kv, "track_length_m", &k->track_length_m)) < 0 ||
-        (rc = kvfile_get_double(kv, "irregularity_scale", &k->irr_scale, 0)) < 0 ||
-        (rc = kvfile_get_double(kv, "irregularity_ramp_m", &k->irr_ramp_m, 0)) < 0 ||
-        (rc = peak_key(kv, k)) < 0 ||
-        (rc = kvfile_get_double(kv, "initial_lateral_m", &k->initial_lateral_m, 0)) < 0 ||
-        (rc = solver_keys_switch(kv, "irregularity", &k->irregularity)) < 0 ||
-        (rc = solver_keys_switch(kv, "creep", &k->opt.creep)) < 0 ||
-        (rc = solver_keys_switch(kv, "events", &k->events)) < 0 ||
-        (rc = solver_keys_switch(kv, "dampers", &k->opt.dampers)) < 0)
-        return rc;
-    if (!(k->irr_scale >= 0) || !(k->irr_ramp_m >= 0))
-        return error_input(kv->path, 0, "irregularity_scale and irregularity_ramp_m must be >= 0");
-    if (isnan(job->speed_kmh) || !(job->speed_kmh >= 0))
-        return error_input(kv->path, 0, "model 3d needs speed_kmh >= 0");
-    const struct kv_entry *at = kvfile_find(kv, "speed_kmh") ? kvfile_find(kv, "speed_kmh")
-                                                             : kvfile_find(kv, "state");
-    if (strcmp(state, "C") && !(job->speed_kmh > 0))   /* at rest A is C, B nothing */
-        return error_input(kv->path, at ? at->line : 0,
-                           "state %s on model 3d is the train running over the irregular track: "
-                           "speed_kmh > 0 (the train at rest is state C)", state);
-    if (k->earthquake && !job->record)
-        return error_input(kv->path, 0, "state %s on model 3d needs a record", state);
-    /* State B is the irregular track alone: a motion given would be ignored, yet enter the
-     * job's ID and its row as if it had run */
-    static const char *const motion_keys[] = {"record", "pga_g", "pga_gal", "vertical", "vertical_ratio"};
-    for (size_t i = 0; !k->earthquake && i < sizeof motion_keys / sizeof motion_keys[0]; i++) {
-        const struct kv_entry *e = kvfile_find(kv, motion_keys[i]);
-        if (e)
-            return error_input(kv->path, e->line, "%s: state B on model 3d is the irregular track "
-                               "without the earthquake (no record, PGA or vertical motion)", motion_keys[i]);
-    }
-    const struct record *src = NULL;
-    double factor = 0;
-    if ((rc = solver_keys_vertical(job, NULL, NULL, &src, &factor)) < 0)
-        return rc;
-    const struct kv_entry *st = kvfile_find(kv, "state");
-    if (!k->earthquake && isnan(job->duration_s) && isnan(k->track_length_m))
-        return error_input(kv->path, st ? st->line : 0, "state B on model 3d has no motion to "
-                           "end the run: give duration_s or track_length_m (in a campaign "
-                           "duration_s or solver.track_length_m)");
-    if (!k->earthquake && isnan(job->duration_s) && !(job->speed_kmh > 0))
-        return error_input(kv->path, st ? st->line : 0, "track_length_m needs speed_kmh > 0");
-    return RQ_OK;
-}
-
-int solver_read_keys_3d(struct job *job)
-{
-    struct keys3d k;
-    return read_keys(job, &k);
-}
 
 /* ---- peaks over the four wheelsets --------------------------------------------------------- */
 
@@ -651,7 +501,7 @@ static struct solver_limits limits_of(const struct job *job, const struct keys3d
 int solver_limits_3d(struct job *job, double motion_s, struct solver_limits *lim)
 {
     struct keys3d k;
-    int rc = read_keys(job, &k);
+    int rc = solver_3d_read_keys(job, &k);
     if (rc == RQ_OK)
         *lim = limits_of(job, &k, motion_s, 0);
     return rc;
@@ -665,7 +515,7 @@ int solver_check_params_3d(struct job *job)
     struct model3d *m = calloc(1, sizeof *m);
     if (!m)
         return error_run("out of memory");
-    int rc = read_keys(job, &k);
+    int rc = solver_3d_read_keys(job, &k);
     if (rc == RQ_OK && (rc = load_model(job, &k, &params, m)) == RQ_OK)
         model3d_release(m);
     if (rc == RQ_OK && k.irregularity)
@@ -687,7 +537,7 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
     double yv[MODEL3D_NY], *y = NULL;
     if (!r)
         return error_run("out of memory");
-    if ((rc = read_keys(job, &k)) < 0 || (rc = load_model(job, &k, &params, &r->model)) < 0)
+    if ((rc = solver_3d_read_keys(job, &k)) < 0 || (rc = load_model(job, &k, &params, &r->model)) < 0)
         goto done;
     model_ready = 1;
     if (k.irregularity && (rc = load_irregularity(&k, job->seed, &irr)) < 0)

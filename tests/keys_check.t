@@ -233,6 +233,10 @@ check "... a campaign with states = A, B, C on model 2d: plan refuses it at the 
     plan_refused abc 'name = abc\nmodel = 2d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B, C\nspeeds_kmh = 200\n' "^jobs/abc.campaign:5: .*state A: model 2d"
 check "... a 3D campaign with State B and no duration_s: at the states line, naming solver.track_length_m" \
     plan_refused nb 'name = nb\nmodel = 3d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B\nspeeds_kmh = 300\n' "^jobs/nb.campaign:5: .*state B on model 3d has no motion to end the run: .*solver.track_length_m"
+check "track_length_m on State A (it would be ignored: A ends with its motion): exit 2 at its line" \
+    sh -c "'$RQ_BIN' solve model=3d state=A speed_kmh=300 track_length_m=100 record=sine:5:2 pga_g=0.1 >/dev/null 2>e4; [ \$? -eq 2 ] && grep -q 'track_length_m: only a State B run without duration_s ends by it' e4"
+check "... and on State B with duration_s too" \
+    sh -c "'$RQ_BIN' solve model=3d state=B speed_kmh=300 track_length_m=100 duration_s=1 >/dev/null 2>e5; [ \$? -eq 2 ] && grep -q 'this run ends at duration_s' e5"
 check "... a 3D campaign with states = A and no speed: at the states line" \
     plan_refused a3 'name = a3\nmodel = 3d\nrecords = sine:5:2\npga_g = 0.05\nstates = A\n' "^jobs/a3.campaign:5: .*state A on model 3d is the train running"
 check "model 3d: state A at rest (no speed) is bad input" \
