@@ -414,14 +414,15 @@ static const struct campaign_axis *axis_named(const struct campaign *c, const ch
 
 /* Whether the 3D model's State 'state' leaves out the job key 'key' (campaign.h): B has
  * no earthquake (no record, PGA, vertical motion or vertical_ratio), C (the smooth track)
- * no irregularity unless solver.irregularity is set. */
+ * no irregularity, so no seed or irregularity_* key, unless solver.irregularity is set. */
 static int state_drops(const struct campaign *c, const char *state, const char *key)
 {
     if (strcmp(c->model, "3d"))
         return 0;
     if (!strcmp(state, "B"))
         return !strcmp(key, "record") || !strncmp(key, "pga_", 4) || !strncmp(key, "vertical", 8);
-    return !strcmp(state, "C") && !strcmp(key, "seed") && !axis_named(c, "irregularity", NULL);
+    return !strcmp(state, "C") && (!strcmp(key, "seed") || !strncmp(key, "irregularity_", 13)) &&
+           !axis_named(c, "irregularity", NULL);
 }
 
 /* Block b's axes for state value s of the states axis *st: the common axes in grid

@@ -58,6 +58,17 @@ static int check_state(struct job *job, const struct keys3d *k, const char *stat
             return error_input(kv->path, e->line, "%s: state B on model 3d is the irregular track "
                                "without the earthquake (no record, PGA or vertical motion)", motion_keys[i]);
     }
+    /* State C is the smooth track: an irregularity key would be ignored, yet enter the
+     * job's ID and its options (irregularity = on gives C an irregular track) */
+    static const char *const track_keys[] = {"seed", "irregularity_peak_mm", "irregularity_scale",
+                                             "irregularity_ramp_m", "irregularity_params"};
+    int smooth = !strcmp(state, "C") && !k->irregularity;
+    for (size_t i = 0; smooth && i < sizeof track_keys / sizeof track_keys[0]; i++) {
+        const struct kv_entry *e = kvfile_find(kv, track_keys[i]);
+        if (e)
+            return error_input(kv->path, e->line, "%s: state C on model 3d is the smooth track "
+                               "(no irregularity; irregularity = on gives it one)", track_keys[i]);
+    }
     const struct record *src = NULL;
     double factor = 0;
     if ((rc = solver_keys_vertical(job, NULL, NULL, &src, &factor)) < 0)

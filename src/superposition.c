@@ -10,39 +10,39 @@
 
 static int same_level(double a, double b) { return fabs(a - b) <= 1e-9 * fmax(1.0, fabs(a)); }
 
-/* The same vehicle and solver: model, params and options (reduce.h), so an A on one
- * track is never paired with a B or C on another (solver.track = lumped, fe). */
-static int same_set(const struct reduce_row *x, const struct reduce_row *y)
-{
-    return reduce_set_cmp(x, y) == 0;
-}
-
-/* options less the motion's own words (vertical=, vertical_ratio=): State B runs
- * without the earthquake, so its job carries none of them (campaign.h) */
-static void options_of_track(const char *options, char *out, size_t size)
+/* options less the words that begin with one of the prefixes (NULL-terminated) */
+static void options_without(const char *options, const char *const *prefixes, char *out, size_t size)
 {
     size_t n = 0;
     out[0] = '\0';
     for (const char *w = options; *w;) {
         size_t len = strcspn(w, " ");
-        int motion = !strncmp(w, "vertical=", 9) || !strncmp(w, "vertical_ratio=", 15);
-        if (!motion && n + len + 2 <= size) {
+        int drop = 0;
+        for (const char *const *p = prefixes; *p && !drop; p++)
+            drop = !strncmp(w, *p, strlen(*p));
+        if (!drop && n + len + 2 <= size)
             n += (size_t)snprintf(out + n, size - n, "%s%.*s", n ? " " : "", (int)len, w);
-        }
         w += len;
         while (*w == ' ')
             w++;
     }
 }
 
-/* The B of an A: the same vehicle and solver but for the earthquake's own options. */
-static int same_set_for_b(const struct reduce_row *b, const struct reduce_row *a)
+/* The same vehicle and solver: model, params and options (reduce.h), so an A on one
+ * track is never paired with a B or C on another (solver.track = lumped, fe), but for
+ * the options the partner's state has none of (campaign.h): B runs without the
+ * earthquake (vertical=, vertical_ratio=), C on the smooth track (irregularity_*=). */
+static int same_set_but(const struct reduce_row *x, const struct reduce_row *a,
+                        const char *const *prefixes)
 {
-    char ob[sizeof b->options], oa[sizeof a->options];
-    options_of_track(b->options, ob, sizeof ob);
-    options_of_track(a->options, oa, sizeof oa);
-    return !strcmp(b->p.model, a->p.model) && !strcmp(b->params, a->params) && !strcmp(ob, oa);
+    char ox[sizeof x->options], oa[sizeof a->options];
+    options_without(x->options, prefixes, ox, sizeof ox);
+    options_without(a->options, prefixes, oa, sizeof oa);
+    return !strcmp(x->p.model, a->p.model) && !strcmp(x->params, a->params) && !strcmp(ox, oa);
 }
+
+static const char *const motion_words[] = {"vertical=", "vertical_ratio=", NULL};
+static const char *const irregularity_words[] = {"irregularity_", NULL};
 
 /* The C of an A: the same record and PGA at rest (the paper's State C), else on the
  * smooth track at A's own speed; never at a third speed. */
@@ -51,7 +51,8 @@ static const struct reduce_row *find_c(const struct reduce_set *s, const struct 
     const struct reduce_row *best = NULL;
     for (size_t i = 0; i < s->count; i++) {
         const struct reduce_row *r = &s->rows[i];
-        if (strcmp(r->p.state, "C") || !same_set(r, a) || strcmp(r->p.record, a->p.record) ||
+        if (strcmp(r->p.state, "C") || !same_set_but(r, a, irregularity_words) ||
+            strcmp(r->p.record, a->p.record) ||
             !same_level(r->p.pga_gal, a->p.pga_gal) ||
             (r->p.speed_kmh != 0.0 && !same_level(r->p.speed_kmh, a->p.speed_kmh)))
             continue;
@@ -66,7 +67,7 @@ static const struct reduce_row *find_b(const struct reduce_set *s, const struct 
     const struct reduce_row *best = NULL;
     for (size_t i = 0; i < s->count; i++) {
         const struct reduce_row *r = &s->rows[i];
-        if (strcmp(r->p.state, "B") || !same_set_for_b(r, a) ||
+        if (strcmp(r->p.state, "B") || !same_set_but(r, a, motion_words) ||
             !same_level(r->p.speed_kmh, a->p.speed_kmh))
             continue;
         if (r->seed[0] && a->seed[0] && strcmp(r->seed, a->seed))

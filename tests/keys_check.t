@@ -233,6 +233,10 @@ check "... a campaign with states = A, B, C on model 2d: plan refuses it at the 
     plan_refused abc 'name = abc\nmodel = 2d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B, C\nspeeds_kmh = 200\n' "^jobs/abc.campaign:5: .*state A: model 2d"
 check "... a 3D campaign with State B and no duration_s: at the states line, naming solver.track_length_m" \
     plan_refused nb 'name = nb\nmodel = 3d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B\nspeeds_kmh = 300\n' "^jobs/nb.campaign:5: .*state B on model 3d has no motion to end the run: .*solver.track_length_m"
+check "3D State C (the smooth track) with a seed or an irregularity key: exit 2 at its line" \
+    sh -c "for kv in seed=3 irregularity_peak_mm=4 irregularity_scale=2; do '$RQ_BIN' solve model=3d state=C record=sine:5:2 pga_g=0.1 duration_s=0.1 \$kv >/dev/null 2>e6; [ \$? -eq 2 ] && grep -q \"\${kv%%=*}: state C on model 3d is the smooth track\" e6 || exit 1; done"
+check "... but with irregularity=on it has a track of its own: runs" \
+    sh -c "'$RQ_BIN' solve model=3d state=C record=sine:5:2 pga_g=0.1 duration_s=0.1 irregularity=on seed=3 >/dev/null 2>&1"
 check "track_length_m on State A (it would be ignored: A ends with its motion): exit 2 at its line" \
     sh -c "'$RQ_BIN' solve model=3d state=A speed_kmh=300 track_length_m=100 record=sine:5:2 pga_g=0.1 >/dev/null 2>e4; [ \$? -eq 2 ] && grep -q 'track_length_m: only a State B run without duration_s ends by it' e4"
 check "... and on State B with duration_s too" \

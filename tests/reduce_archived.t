@@ -20,6 +20,7 @@ speeds_kmh.C = 0
 seeds = 1, 2
 duration_s = 0.2
 solver.track = lumped
+solver.irregularity_peak_mm = 3
 EOF2
 rq plan jobs/ar.campaign >/dev/null 2>&1 && rq run ar --quiet >/dev/null 2>&1
 check "5 results (A and B at two seeds, C on the smooth track)" [ "$(ls results/ar/jobs | wc -l)" -eq 5 ]
@@ -27,7 +28,9 @@ f=$(grep -l ',A,' results/ar/jobs/*.csv | head -n 1)
 check "a result file names its params, seed and options after the record" \
     sh -c "head -n 1 '$f' | grep -q '^job_id,model,state,record,params,seed,options,pga_g,'"
 check "... with the job file's seed and options" \
-    sh -c "tail -n 1 '$f' | grep -Eq '^j[0-9a-f]{15},3d,A,sine:5:2,,[12],track=lumped,'"
+    sh -c "tail -n 1 '$f' | grep -Eq '^j[0-9a-f]{15},3d,A,sine:5:2,,[12],irregularity_peak_mm=3 track=lumped,'"
+check "the C job (the smooth track) has no irregularity key: its set is track=lumped alone" \
+    sh -c "! grep -l '^state = C' jobs/ar/queue/done/*.job | xargs grep -q irregularity && tr -d '\r' <results/ar/jobs/\$(grep -l '^state = C' jobs/ar/queue/done/*.job | sed 's|.*/||; s|\.job|.csv|') | tail -n 1 | grep -q ',,,track=lumped,'"
 mkdir -p arch elsewhere
 cp -R results/ar arch/ar
 (cd elsewhere && "$RQ_BIN" reduce ../arch/ar >../arch.out 2>../arch.err)
