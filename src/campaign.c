@@ -178,6 +178,14 @@ static int text_item(struct campaign_axis *a, const struct axis_spec *sp, const 
         return error_input(file, line, "states: '%s' is not A, B or C", item);
     if (!strcmp(sp->job_key, "params") && access(item, R_OK) != 0)
         return error_input(file, line, "params: cannot read '%s': %s", item, strerror(errno));
+    if (!strcmp(sp->job_key, "params")) {       /* one spelling: a file listed twice is refused */
+        char *canonical = NULL;
+        int rc = record_spec_canonical_path(item, &canonical);
+        if (rc == RQ_OK)
+            rc = push_value(a, canonical, file, line);
+        free(canonical);
+        return rc;
+    }
     if (!strcmp(sp->job_key, "record"))
         return push_motion(a, "records", item, file, line);
     return push_value(a, item, file, line);

@@ -249,15 +249,17 @@ static const char *word_key(const char *w, size_t *n)
     return k;
 }
 
-/* The motion of key (record, vertical) in its canonical spelling (record_spec.h), at the
- * line it was given on: however it is written, one motion is one job ID. */
+/* The motion of key (record, vertical), or the params file, in its canonical spelling
+ * (record_spec.h), at the line it was given on: however it is written, one motion or
+ * file is one job ID. */
 static int canonical_motion(struct kvfile *kv, const char *key)
 {
     struct kv_entry *e = kvfile_find(kv, key);
     char *canonical = NULL;
     if (!e)
         return RQ_OK;
-    int rc = record_spec_canonical(e->value, &canonical);
+    int rc = !strcmp(key, "params") ? record_spec_canonical_path(e->value, &canonical)
+                                    : record_spec_canonical(e->value, &canonical);
     if (rc == RQ_OK && strcmp(canonical, e->value))
         rc = kvfile_set(kv, key, canonical, e->line);
     free(canonical);
@@ -269,7 +271,8 @@ static int job_common(struct job *job)
 {
     int rc;
     if ((rc = canonical_motion(&job->keys, "record")) < 0 ||
-        (rc = canonical_motion(&job->keys, "vertical")) < 0)
+        (rc = canonical_motion(&job->keys, "vertical")) < 0 ||
+        (rc = canonical_motion(&job->keys, "params")) < 0)
         return rc;
     job->pga_g = NAN;
     job->duration_s = NAN;

@@ -228,3 +228,11 @@ int record_spec_canonical(const char *spec, char **out)
     *out = strdup(ok ? buf : spec);
     return *out ? RQ_OK : error_run("out of memory");
 }
+
+int record_spec_canonical_path(const char *path, char **out)
+{
+    char buf[PATH_MAX + 64];
+    int ok = *path && canonical_path(path, buf, sizeof buf);
+    *out = strdup(ok ? buf : path);
+    return *out ? RQ_OK : error_run("out of memory");
+}

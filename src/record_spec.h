@@ -24,5 +24,8 @@
 /* The canonical form of spec into *out (malloc'ed, the caller frees). Returns RQ_OK, or
  * RQ_ERR_RUN without memory (*out NULL). */
 int record_spec_canonical(const char *spec, char **out);
+/* A file's path in that same one spelling (a params file: however it is written, one
+ * file is one parameter set and one job ID). */
+int record_spec_canonical_path(const char *path, char **out);
 
 #endif

@@ -21,6 +21,13 @@ check "the same bytes whichever the order" cmp -s "$RQ_TMP/x.csv" "$RQ_TMP/y.csv
 rq solve model=2d record=sine:5:2 --reproducible pga_g=0.05 duration_s=1 >"$RQ_TMP/z.csv" 2>"$err"
 check "an option between the keys" cmp -s "$RQ_TMP/x.csv" "$RQ_TMP/z.csv"
 
+# ---- one params file, however written, is one job ID
+for p in ./models/crh-2d.params models//crh-2d.params "$RQ_TOP/models/crh-2d.params"; do
+    rq solve --reproducible model=2d record=sine:5:2 pga_g=0.05 duration_s=1 params="$p" >"$RQ_TMP/pp.csv" 2>"$err"
+    check "params=$p: the ID and bytes of params=models/crh-2d.params" \
+        sh -c "'$RQ_BIN' solve --reproducible model=2d record=sine:5:2 pga_g=0.05 duration_s=1 params=models/crh-2d.params | cmp -s - '$RQ_TMP/pp.csv'"
+done
+
 # ---- solver.KEY as a campaign spells it -----------------------------------------------
 rq solve --reproducible model=2d record=sine:5:2 pga_g=0.05 duration_s=1 integrator=zhai >"$RQ_TMP/a.csv"
 rq solve --reproducible model=2d record=sine:5:2 pga_g=0.05 duration_s=1 solver.integrator=zhai >"$RQ_TMP/b.csv"

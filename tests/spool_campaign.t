@@ -60,6 +60,10 @@ bad 4 "speeds_kmh.A: State A is not in 'states'" "records = sine:5:2" "pga_g = 0
 bad 5 "seeds.B: State B is not in 'states'" "records = sine:5:2" "pga_g = 0.05" "states = A, C" "seeds.B = 1"
 bad 5 "pga_gal.A: State A has this axis already" "records = sine:5:2" "pga_g = 0.05" "pga_g.A = 0.1" "pga_gal.A = 50"
 bad 5 "speeds_kmh: -1 is outside 0 ... 600" "records = sine:5:2" "pga_g = 0.05" "states = A" "speeds_kmh.A = -1"
+# one params file two ways is one parameter set: listed twice (it gave two sets of jobs)
+mkdir -p models && cp "$RQ_TOP/models/crh-2d.params" models/
+bad 4 "params: value 'models/crh-2d.params' is listed twice" "records = sine:5:2" "pga_g = 0.05" "params = models/crh-2d.params, ./models//crh-2d.params"
+rm -r models
 bad 4 "unknown key 'speeds_kmh.D'" "records = sine:5:2" "pga_g = 0.05" "speeds_kmh.D = 100"
 # on the 3D model a State B job has no motion: a record of its own is a contradiction
 printf 'model = 3d\nrecords = sine:5:2\npga_g = 0.05\nstates = A, B\nrecords.B = sine:5:1\nduration_s = 4\n' >jobs/b3.campaign
