@@ -591,8 +591,9 @@ int cmd_reduce(int argc, char **argv)
     if (rc == RQ_OK)
         summary(&paths, &set, &thr, &sp, &fig, &ffig);
     if (rc == RQ_OK && lc.count)
-        printf("wrote %s/limitcurve.csv: %zu points, %zu parameter set%s%s\n", paths.out, lc.count,
-               lc.sets, lc.sets == 1 ? "" : "s", lfig.drawn ? ", fig_limitcurve.svg" : "");
+        printf("wrote %s/limitcurve.csv: %zu points, %zu set%s of parameters and speed%s\n",
+               paths.out, lc.count, lc.sets, lc.sets == 1 ? "" : "s",
+               lfig.drawn ? ", fig_limitcurve.svg" : "");
     if (rc == RQ_OK && sens.count)
         printf("wrote %s/sensitivity.csv: %zu rows%s\n", paths.out, sens.count,
                sfig.drawn ? ", fig_tornado.svg" : "");

@@ -38,6 +38,22 @@ check "... at 300 km/h: not reached, its own warning row" [ "$(gov 300)" = "not 
 check "no crossing at the merged curve's 69.9 gal anywhere" sh -c "! grep -q ',69\.88' results/sp/thresholds.csv"
 check "the report names the speed of each set's thresholds" \
     sh -c "grep -q 'State C at 300 km/h' results/sp/report.html && grep -q 'State C at rest' results/sp/report.html"
+# limit curves (sine motions) at two speeds: two sets, each named by its speed
+rq_dir=results/lc/jobs rq_queue=jobs/lc/queue/done
+mkdir -p "$rq_dir" "$rq_queue"
+for k in 1 2 3 4 5; do
+    set -- $(rq_level $k)
+    rq_put 3d C sine:5:1 "$1" "$2" 0 "$(awk "BEGIN { print 0.005 * $2 }")" 0.1 1 1
+    printf 'model = 3d\nstate = C\n' >"$rq_queue/$id.job"
+    rq_put 3d C sine:5:1 "$1" "$2" 300 "$(awk "BEGIN { print 0.004 * $2 }")" 0.1 1 1
+    printf 'model = 3d\nstate = C\n' >"$rq_queue/$id.job"
+done
+rq reduce lc >lc.out 2>&1
+check "limit curves at 0 and 300 km/h: '2 sets of parameters and speed'" \
+    grep -q "limitcurve.csv: [0-9]* points, 2 sets of parameters and speed" lc.out
+check "... limitcurve.csv gives each point's speed (0 and 300)" \
+    [ "$(tr -d '\r' <results/lc/limitcurve.csv | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { print $h["speed_kmh"] }' | sort -u | tr '\n' ' ')" = "0 300 " ]
+
 # superposition: an A is paired with the C of its record and PGA at rest, else at its own
 # speed, never at a third one
 rq_dir=results/tc/jobs rq_queue=jobs/tc/queue/done
