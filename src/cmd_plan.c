@@ -312,6 +312,7 @@ static int compute_ids(struct plan *p)
         struct kvfile kv;
         if ((rc = campaign_job(&p->c, k, &kv)) < 0)
             return rc;
+        kv.unknown_prefix = "solver.";  /* the only keys a campaign does not check itself */
         rc = check_job(p, &kv, p->ids[k]);
         kvfile_release(&kv);
     }

@@ -359,10 +359,11 @@ int kvfile_check_unused(const struct kvfile *kv)
             continue;
         const char *near = kv->asked ? suggest_closest(e->key, (const char *const *)kv->asked->key,
                                                        kv->asked->count) : NULL;
+        const char *pre = kv->unknown_prefix ? kv->unknown_prefix : "";
         if (near)
-            return error_input(kv->path, e->line, "unknown key '%s' (did you mean '%s'?)", e->key,
-                               near);
-        return error_input(kv->path, e->line, "unknown key '%s'", e->key);
+            return error_input(kv->path, e->line, "unknown key '%s%s' (did you mean '%s%s'?)", pre,
+                               e->key, pre, near);
+        return error_input(kv->path, e->line, "unknown key '%s%s'", pre, e->key);
     }
     return RQ_OK;
 }

@@ -30,6 +30,9 @@ struct kvfile {
     struct kv_entry *entries;
     size_t count, alloc;
     struct kvfile_asked *asked;     /* allocated with the first entry */
+    /* how the file spells an unknown key: "solver." for a campaign's solver.KEY (the
+     * keys a job takes from its campaign); NULL: as it is */
+    const char *unknown_prefix;
 };
 
 int kvfile_read(struct kvfile *kv, const char *path);

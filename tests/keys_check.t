@@ -53,11 +53,11 @@ cd "$T" || exit 1
 mk_campaign typo "records = sine:5:2" "pga_g = 0.01, 0.02" "solver.test_mod = ok"
 rq plan jobs/typo.campaign >o 2>e
 check "plan with solver.test_mod: exit 2" [ $? -eq 2 ]
-check "... naming the campaign's line" grep -q "^jobs/typo.campaign:4: .*unknown key 'test_mod'" e
+check "... naming the campaign's line and the key as the campaign spells it" grep -q "^jobs/typo.campaign:4: .*unknown key 'solver.test_mod' (did you mean 'solver.test_mode'?)" e
 check "... and queueing nothing" [ ! -e jobs/typo ]
 printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.rtoll = 1e-9\n' >jobs/typo2.campaign
 rq plan jobs/typo2.campaign >o 2>e
-check "a 2D campaign with solver.rtoll fails plan at its line" grep -q "^jobs/typo2.campaign:4: .*unknown key 'rtoll'" e
+check "a 2D campaign with solver.rtoll fails plan at its line" grep -q "^jobs/typo2.campaign:4: .*unknown key 'solver.rtoll' (did you mean 'solver.rtol'?)" e
 printf 'model = 2d\nrecords = sine:5:2\npga_g = 0.01\nsolver.integrator = cvode, zhia\n' >jobs/typo3.campaign
 rq plan jobs/typo3.campaign >o 2>e
 check "a bad value of a solver key fails plan at its line" grep -q "^jobs/typo3.campaign:4: .*zhia" e
