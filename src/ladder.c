@@ -46,6 +46,10 @@ int ladder_parse(struct ladder_rule *r, const char *value, const char *file, lon
         value[n1 + n2] != '\0')
         return error_input(file, line, "extend: '%s' is not 'INDEX >= LIMIT, pga_g <= CAP' "
                            "(or pga_gal <= CAP)", value);
+    const char *near = number_column(index) ? NULL : peaks_closest_number_column(index);
+    if (near)
+        return error_input(file, line, "extend: '%s' is not a number column of the peaks row "
+                           "(did you mean '%s'?)", index, near);
     if (!number_column(index))
         return error_input(file, line, "extend: '%s' is not a number column of the peaks row "
                            "(max_qp, max_qp_005, max_unloading, max_lift_mm, ...)", index);

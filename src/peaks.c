@@ -2,6 +2,7 @@
 #include "peaks.h"
 #include "csv.h"
 #include "error.h"
+#include "suggest.h"
 #include "textfile.h"
 
 #include <math.h>
@@ -145,4 +146,14 @@ int peaks_from_csv_row(struct peaks *p, const struct csv_table *t, size_t row)
         }
     }
     return RQ_OK;
+}
+
+const char *peaks_closest_number_column(const char *name)
+{
+    const char *names[sizeof(struct peaks) / sizeof(double)];
+    size_t n = 0;
+    for (int c = 0; c < peaks_column_count && n < sizeof names / sizeof names[0]; c++)
+        if (peaks_columns[c].kind == PEAKS_NUMBER)
+            names[n++] = peaks_columns[c].name;
+    return suggest_closest(name, names, n);
 }

@@ -98,6 +98,9 @@ struct peaks_column {
 extern const struct peaks_column peaks_columns[];
 extern const int peaks_column_count;
 
+/* The number column whose name is closest to name (a misspelling), or NULL. */
+const char *peaks_closest_number_column(const char *name);
+
 /* Fill p from one CSV row (cells in header order); unknown columns ignored. */
 struct csv_table;
 int peaks_from_csv_row(struct peaks *p, const struct csv_table *t, size_t row);

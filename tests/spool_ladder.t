@@ -80,6 +80,10 @@ check "... naming FILE:LINE" grep -q 'jobs/bad.campaign:3:.*extend' err
 printf 'records = sine:5:1\npga_g = 0.01\nextend = max_q >= 0.2, pga_g <= 0.3\n' >jobs/bad2.campaign
 rq plan jobs/bad2.campaign >/dev/null 2>err
 check "extend on a column the peaks row lacks: exit 2" [ $? -eq 2 ]
+printf 'records = sine:5:1\npga_g = 0.01\nextend = max_qpp >= 0.2, pga_g <= 0.3\n' >jobs/bad4.campaign
+rq plan jobs/bad4.campaign >/dev/null 2>err
+check "extend on a misspelt column: exit 2, did you mean 'max_qp'?" \
+    sh -c "[ $? -eq 2 ] && grep -q \"jobs/bad4.campaign:3: .*'max_qpp' is not a number column of the peaks row (did you mean 'max_qp'?)\" err"
 printf 'records = sine:5:1\npga_g = 0.01\nextend_ratio = 1.5\n' >jobs/bad3.campaign
 rq plan jobs/bad3.campaign >/dev/null 2>err
 check "extend_ratio without extend: exit 2" [ $? -eq 2 ]
