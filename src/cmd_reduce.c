@@ -77,8 +77,9 @@ static const char reduce_usage[] =
     "  --refine                  first narrow every first crossing with extra jobs at 3\n"
     "                            levels inside its bracket per round (never past a lower\n"
     "                            crossing), run through the campaign's queue (as 'run'\n"
-    "                            does, -j N at a time; --retries, --timeout as for\n"
-    "                            'run'), until the levels around it are <= 0.1 gal apart\n"
+    "                            does, -j N at a time; --retries, --timeout, --grace,\n"
+    "                            --halt, --joblog, --quiet as for 'run'), until the\n"
+    "                            levels around it are <= 0.1 gal apart\n"
     "  --refine-tol GAL|P%       the bracket width --refine stops at: in gal (default\n"
     "                            0.1), or P per cent of the bracket's upper level\n"
     "  --refine-bases B,...      the bases whose crossings --refine narrows (default\n"
@@ -271,6 +272,7 @@ struct reduce_options {
     enum threshold_index refine_ix[THRESHOLD_NINDEX];
     size_t refine_nix;              /* 0: lim's bases */
     int keep_going;
+    int refine_option;              /* an option of --refine's given (0: none) */
     struct spool_options spool;     /* for --refine */
     struct fragility_options frag;
 };
@@ -310,10 +312,27 @@ static int parse_bases(const struct cli *c, const char *arg, struct reduce_optio
     return RQ_OK;
 }
 
+/* --refine's own options (its queue's, the spooler's too): alone they would do nothing */
+static int refine_only(int opt)
+{
+    return opt == OPT_REFINE_TOL || opt == OPT_REFINE_BASES || opt == OPT_KEEP_GOING ||
+           opt == 'j' || opt == 'q' || opt >= SPOOL_OPT_RETRIES;
+}
+
+static const char *option_name(int opt)
+{
+    for (const struct cli_option *o = reduce_options; o->name; o++)
+        if (o->key == opt)
+            return o->name;
+    return "?";
+}
+
 static int reduce_option(const struct cli *c, int opt, const char *arg, struct reduce_options *ro)
 {
     long n = 0;
     int rc;
+    if (refine_only(opt) && !ro->refine_option)
+        ro->refine_option = opt;
     switch (opt) {
     case OPT_QP_LIMITS:
         return cli_check(c, threshold_parse_limits(arg, "--qp-limits", ro->lim.qp, &ro->lim.nqp));
@@ -395,6 +414,7 @@ static int parse_args(int argc, char **argv, struct reduce_options *ro)
     ro->refine_tol_rel = 0;
     ro->refine_nix = 0;
     ro->keep_going = 0;
+    ro->refine_option = 0;
     fragility_options_default(&ro->frag);
     cli_init(&c, "reduce", reduce_usage, reduce_options, argc, argv);
     while (rc >= 0 && (opt = cli_next(&c, &arg)) > CLI_HELP)
@@ -403,6 +423,9 @@ static int parse_args(int argc, char **argv, struct reduce_options *ro)
         return rc;
     if ((rc = cli_finish(&c, opt, 1, 1, "campaign")) != RQ_OK)
         return rc;
+    if (ro->refine_option && !ro->refine)
+        return cli_error(&c, "--%s is an option of --refine's: without --refine it does nothing",
+                         option_name(ro->refine_option));
     ro->target = c.args[0];
     return RQ_OK;
 }

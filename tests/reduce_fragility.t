@@ -51,6 +51,11 @@ rq reduce f --bootstrap 2.5 >/dev/null 2>&1
 check "--bootstrap 2.5: exit 2" [ $? -eq 2 ]
 rq reduce f --bootstrap 5 >/dev/null 2>err
 check "--bootstrap 5: exit 2, too few resamples for a band" sh -c "[ $? -eq 2 ] && grep -q 'too few resamples' err"
+rq reduce f -j 2 >/dev/null 2>err
+check "-j without --refine (it would do nothing): exit 2, naming it" \
+    sh -c "[ $? -eq 2 ] && grep -q -- '--jobs is an option of --refine' err"
+rq reduce f --refine-tol 5 >/dev/null 2>err
+check "... and --refine-tol" sh -c "[ $? -eq 2 ] && grep -q -- '--refine-tol is an option of --refine' err"
 rq reduce f --unloading-limits 0.5,2 >/dev/null 2>err
 check "--unloading-limits 2: exit 2, dP/P cannot exceed 1 (the wheel off the rail)" \
     sh -c "[ $? -eq 2 ] && grep -q 'is above 1, the complete unloading' err"
