@@ -217,7 +217,7 @@ static const char *dry_reason(struct plan *p, const char *id, char *buf, size_t 
         snprintf(buf, size, "will run (failed %d time%s)", jj->failures, jj->failures == 1 ? "" : "s");
         return buf;
     }
-    return "will run (new)";
+    return where == QUEUE_PENDING ? "will run (pending)" : "will run (new)";
 }
 
 /* Put a job that is back in the grid from stale/ into pending/ (or done/). */

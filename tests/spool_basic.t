@@ -60,6 +60,11 @@ check "--dry-run writes nothing" [ "$(find jobs results | sort | cksum)" = "$bef
 check "--dry-run: 4 done" [ "$(grep -c '  done  ' dry.out)" -eq 4 ]
 check "--dry-run: 2 will run (new)" [ "$(grep -c 'will run (new)' dry.out)" -eq 2 ]
 check "--dry-run: 2 stale, that would move" [ "$(grep -c '^stale .*would move to stale/' dry.out)" -eq 2 ]
+mk_campaign pq "records = sine:5:2" "pga_g = 0.02, 0.03"
+rq plan jobs/pq.campaign >/dev/null 2>&1
+rq plan --dry-run jobs/pq.campaign >dry2.out 2>&1
+check "--dry-run after a plan, before a run: 2 will run (pending), not (new)" \
+    sh -c "[ \$(grep -c 'will run (pending)' dry2.out) -eq 2 ] && ! grep -q 'will run (new)' dry2.out"
 rq plan jobs/b.campaign >plan3.out 2>&1
 check "edited plan: 2 new" grep -q "6 jobs: 2 new, 4 already queued (4 done)" plan3.out
 check "edited plan: reports 2 stale jobs, moved to stale/" [ "$(grep -c '^stale .*moved to stale/.*no longer in' plan3.out)" -eq 2 ]
