@@ -220,6 +220,14 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
     if (s->old_ids)
         printf("%zu results under old all-hex IDs left out (plan and run the campaign again:"
                " its jobs now have 'j' IDs)\n", s->old_ids);
+    if (s->inputs_changed)
+        error_warn("%zu result%s of %s: %s inputs or solver changed since %s planned (a params "
+                   "file or record manifest edited, another railquake version): the report names "
+                   "the files as they are now; 'railquake plan %s' plans %s again",
+                   s->inputs_changed, s->inputs_changed == 1 ? "" : "s", p->name,
+                   s->inputs_changed == 1 ? "its" : "their",
+                   s->inputs_changed == 1 ? "it was" : "they were", p->name,
+                   s->inputs_changed == 1 ? "it" : "them");
     if (s->queue_failed || s->queue_unfinished)
         error_warn("%zu job%s of %s failed and %zu %s not done: their levels are missing from "
                    "the curves ('railquake status %s')", s->queue_failed,

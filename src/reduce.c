@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 /* Columns a result file must have: the reducer's keys and the indices it reduces. */
@@ -191,6 +192,14 @@ static int read_job_keys(struct reduce_row *row, const char *queue_dir, char **s
         kvfile_get_string(&kv, "seed", &v, 0);
         snprintf(row->seed, sizeof row->seed, "%s", v);
         rc = job_options(&kv, path, row->options, sizeof row->options);
+        /* its inputs as they are now (a params file, a manifest) give the ID it was
+         * planned under, or the result is of inputs since edited (s->inputs_changed) */
+        char id[17];
+        const struct kv_entry *pf = kvfile_find(&kv, "params");
+        if (rc == RQ_OK && pf && access(pf->value, R_OK) != 0)
+            row->inputs_changed = 1;    /* its params file is gone */
+        else if (rc == RQ_OK)
+            row->inputs_changed = job_id_of_keys(&kv, id) == RQ_OK && strcmp(id, row->p.job_id);
         kvfile_release(&kv);
         if (rc < 0)
             return rc;
@@ -341,6 +350,7 @@ int reduce_collect(struct reduce_set *s, const char *jobs_dir, const char *queue
             continue;
         }
         got.with_job_file += (size_t)found;
+        got.inputs_changed += (size_t)row.inputs_changed;
         rc = reduce_add(&got, &row);
         if (rc < 0)
             goto fail;

@@ -31,6 +31,7 @@ struct reduce_row {
      * the result file's own columns (written since 0.5); 0 for an older result file
      * reduced without its queue (an archived results directory) */
     int identity_known;
+    int inputs_changed;     /* 1: its job file's inputs now give another ID (edited since) */
 };
 
 struct reduce_set {
@@ -44,6 +45,7 @@ struct reduce_set {
     size_t queue_failed;    /* jobs in the queue's failed/: levels missing from curves */
     size_t queue_unfinished;/* jobs in pending/ or running/ */
     size_t queued_a, queued_b;  /* State A and B jobs among those two (superposition.h) */
+    size_t inputs_changed;      /* results whose params file or manifest changed since their plan */
     /* The State C jobs among those, from their job files (keys, no peaks: pga_gal, model,
      * record, params, options): levels missing from their curves (threshold.h). */
     struct reduce_row *missing;

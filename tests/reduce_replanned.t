@@ -22,6 +22,10 @@ rq plan jobs/s.campaign >/dev/null && rq run s --quiet >/dev/null 2>&1
 check "first plan: 2 results" [ "$(ls results/s/jobs | wc -l)" -eq 2 ]
 rq reduce s >/dev/null 2>&1
 sed 's/^car_body_mass_kg = 15030/car_body_mass_kg = 15500/' "$RQ_TOP/models/crh-2d.params" >models/crh-2d.params
+# edited, not planned again: the results are of the old content, and reduce says so
+rq reduce s >edited.out 2>edited.err
+check "params edited, not planned again: reduce warns that the 2 results' inputs changed" \
+    grep -q "warning: 2 results of s: their inputs or solver changed since they were planned .*'railquake plan s' plans them again" edited.err
 rq plan jobs/s.campaign >plan2.out 2>&1
 check "planned again: the 2 old jobs move to stale/" \
     sh -c "[ \$(ls jobs/s/queue/stale | wc -l) -eq 2 ] && [ \$(grep -c '^stale .*moved to stale/' plan2.out) -eq 2 ]"
