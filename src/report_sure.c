@@ -42,16 +42,28 @@ static const struct threshold_row *governing(const struct threshold_table *t,
     return NULL;
 }
 
-/* Our State C value at El Centro (the paper's record slot) at 0.1 g. */
+static int elcentro_row_of_set(const struct reduce_row *r, const struct threshold_row *w)
+{
+    return !strcmp(r->p.state, "C") && !strcmp(r->p.model, w->model) &&
+           !strcmp(r->params, w->params) && !strcmp(r->options, opt(w->options)) &&
+           r->p.speed_kmh == w->speed_kmh && strstr(r->p.record, "elcentro-1940-ns");
+}
+
+/* Our State C value at El Centro (the paper's record slot) at the level nearest 0.1 g,
+ * as Table 6 takes it, when that level is within 5 % of 0.1 g; else NaN. */
 static double elcentro_value(const struct reduce_set *s, const struct threshold_row *w,
                              enum threshold_index ix)
 {
-    double v = NAN;
+    double v = NAN, nearest = NAN;
+    for (size_t i = 0; i < s->count; i++)
+        if (elcentro_row_of_set(&s->rows[i], w) &&
+            (isnan(nearest) || fabs(s->rows[i].p.pga_g - 0.1) < fabs(nearest - 0.1)))
+            nearest = s->rows[i].p.pga_g;
+    if (!(fabs(nearest - 0.1) <= 0.005))
+        return NAN;
     for (size_t i = 0; i < s->count; i++) {
         const struct reduce_row *r = &s->rows[i];
-        if (strcmp(r->p.state, "C") || strcmp(r->p.model, w->model) || strcmp(r->params, w->params) ||
-            strcmp(r->options, opt(w->options)) || r->p.speed_kmh != w->speed_kmh ||
-            !strstr(r->p.record, "elcentro-1940-ns") || fabs(r->p.pga_g - 0.1) > 1e-9)
+        if (!elcentro_row_of_set(r, w) || fabs(r->p.pga_g - nearest) > 1e-12)
             continue;
         double x = threshold_index_value(&r->p, ix);
         if (!isnan(x) && (isnan(v) || x > v))
@@ -132,8 +144,13 @@ static void section_bases(FILE *fp, const struct report_sure_input *in)
             continue;
         fputs("<p><b>", fp);
         report_put_set_name(fp, w->model, w->params, w->options);
+        if (w->speed_kmh > 0 || !strcmp(w->model, "3d")) {
+            fputs(", ", fp);
+            report_put_state_c(fp, w->model, w->speed_kmh);
+        }
         fputs("</b></p>\n<table><tr><th>basis</th><th>limit</th><th>PGA (gal)</th>"
-              "<th>governed by</th><th>stop-governed</th><th>ours: El Centro 0.1 g</th>"
+              "<th>governed by</th><th>stop-governed</th><th>ours: El Centro, the level "
+              "nearest 0.1 g</th>"
               "<th>paper text</th><th>paper Table 6</th></tr>\n", fp);
         for (int ix = 0; ix < THRESHOLD_NINDEX; ix++) {
             size_t nl;

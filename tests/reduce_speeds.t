@@ -54,6 +54,15 @@ check "limit curves at 0 and 300 km/h: '2 sets of parameters and speed'" \
 check "... limitcurve.csv gives each point's speed (0 and 300)" \
     [ "$(tr -d '\r' <results/lc/limitcurve.csv | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { print $h["speed_kmh"] }' | sort -u | tr '\n' ' ')" = "0 300 " ]
 
+# the bases table's "ours" at El Centro: the level nearest 0.1 g (Table 6's), here 0.1005 g
+rq_dir=results/ec/jobs rq_queue=jobs/ec/queue/done
+mkdir -p "$rq_dir" "$rq_queue"
+rq_put 2d C records/elcentro-1940-ns.rec 0.0994 97.478 0 0.301 0.1 1 1
+rq_put 2d C records/elcentro-1940-ns.rec 0.1005 98.557 0 0.312 0.1 1 1
+rq reduce ec >/dev/null 2>&1
+check "the bases table: El Centro at the level nearest 0.1 g (0.1005 g: Q/P 0.312), not an em dash" \
+    sh -c "tr -d '\n' <results/ec/report.html | grep -o 'id=\"bases\".*' | grep -q 'ours: El Centro, the level nearest 0.1 g.*<td>0.312</td>'"
+
 # superposition: an A is paired with the C of its record and PGA at rest, else at its own
 # speed, never at a third one
 rq_dir=results/tc/jobs rq_queue=jobs/tc/queue/done
