@@ -222,7 +222,8 @@ static void section_threshold(FILE *fp, const struct report_input *in)
         if (t->rows[i].warning)
             warning_sentence(fp, &t->rows[i], nwarn > 1);
     fputs("<table><tr><th>threshold</th><th>basis</th><th>PGA (gal)</th><th>PGA (g)</th>"
-          "<th>this campaign minus it (gal)</th></tr>\n", fp);
+          "<th>this campaign minus it (gal", fp);
+    fputs(nwarn > 1 ? "; each set, in the order above)</th></tr>\n" : ")</th></tr>\n", fp);
     for (size_t i = 0; i < t->count; i++) {
         const struct threshold_row *g = &t->rows[i];
         if (!g->warning)
@@ -243,10 +244,6 @@ static void section_threshold(FILE *fp, const struct report_input *in)
         num(fp, "%.4f", g->c.pga_g);
         fputs("</td><td></td></tr>\n", fp);
     }
-    const struct threshold_row *first = NULL;
-    for (size_t i = 0; i < t->count && !first; i++)
-        if (t->rows[i].warning)
-            first = &t->rows[i];
     int synthetic = reduce_all_synthetic(in->set);
     for (int k = 0; !synthetic && k < report_published_count; k++) {
         const struct report_published *p = &report_published[k];
@@ -255,8 +252,18 @@ static void section_threshold(FILE *fp, const struct report_input *in)
         fputs("</td><td>", fp);
         html(fp, p->basis);
         fprintf(fp, "</td><td>%.0f</td><td>%.4f</td><td>", p->pga_gal, p->pga_gal / REDUCE_GAL_PER_G);
-        if (first && (first->c.status == THRESHOLD_REACHED))
-            fprintf(fp, "%+.1f", first->c.pga_gal - p->pga_gal);
+        /* each set's difference, in the order of the rows above (one set: just it) */
+        int put = 0;
+        for (size_t i = 0; i < t->count; i++) {
+            const struct threshold_row *g = &t->rows[i];
+            if (!g->warning)
+                continue;
+            fputs(put++ ? " / " : "", fp);
+            if (g->c.status == THRESHOLD_REACHED)
+                fprintf(fp, "%+.1f", g->c.pga_gal - p->pga_gal);
+            else if (nwarn > 1)
+                fputs("\xe2\x80\x94", fp);
+        }
         fputs("</td></tr>\n", fp);
     }
     fputs("</table>\n", fp);

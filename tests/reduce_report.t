@@ -92,6 +92,8 @@ for p in crh rig; do
 done
 rq reduce two >/dev/null 2>&1
 check "reduce two: exit 0" [ $? -eq 0 ]
+check "two sets: the difference to a published threshold per set (neither reaches Q/P 0.20 here), not the first set's alone" \
+    sh -c "tr -d '\n' <results/two/report.html | grep -q 'Shinkansen (Japan)</td><td>in use</td><td>40</td><td>0.0408</td><td>— / —</td>'"
 if [ "$have_gnuplot" = 1 ]; then
     check "two parameter sets: the second is dashed" grep -q 'stroke-dasharray' results/two/fig_qp_vs_pga.svg
     check "  the same record, the same colour" \
