@@ -1,13 +1,15 @@
 /* peaks.h — the result of one job: the peaks row, its CSV columns and their units.
  *
  * This is the file contract between the solver, the spooler and the reducer: a job's
- * result file results/NAME/jobs/ID.csv is a header and one peaks row. Column names
- * carry their units. Text columns first, then numbers; add columns at the end of the
- * table in peaks.c only. A quantity that is not defined (for example Q/P while the
- * wheel is lifted everywhere, or a 3D-only column in a 2D run) is NaN, written as an
- * empty cell.
+ * result file results/NAME/jobs/ID.csv is a header and one peaks row, with the job's
+ * identity (params, seed, options: peaks_write_identified_row) after the record, so a
+ * results directory names its jobs without their queue. Readers take columns by name.
+ * Column names carry their units. Text columns first, then numbers; add columns at the
+ * end of the table in peaks.c only. A quantity that is not defined (for example Q/P
+ * while the wheel is lifted everywhere, or a 3D-only column in a 2D run) is NaN,
+ * written as an empty cell.
  * Timing (cpu_s and the solver counters) varies between runs of the same job, so a
- * result file written for the queue (peaks_write_csv with timing = 0) leaves those
+ * result file written for the queue (peaks_write_file with timing = 0) leaves those
  * cells empty: the same job always gives the same bytes. */
 #ifndef RQ_PEAKS_H
 #define RQ_PEAKS_H
