@@ -75,8 +75,7 @@ void report_put_state_c(FILE *fp, const char *model, double speed_kmh)
         fputs(strcmp(model, "3d") ? "State C" : "State C at rest", fp);
 }
 
-/* the set, and on the 3D model the speed of its State C curves */
-static void set_name(FILE *fp, const struct threshold_row *r)
+void report_put_threshold_set(FILE *fp, const struct threshold_row *r)
 {
     report_put_set_name(fp, r->model, r->params, r->options);
     if (r->speed_kmh > 0 || !strcmp(r->model, "3d")) {
@@ -127,7 +126,7 @@ static void warning_sentence(FILE *fp, const struct threshold_row *g, int severa
 {
     fputs("<p class=\"verdict\">", fp);
     if (several) {
-        set_name(fp, g);
+        report_put_threshold_set(fp, g);
         fputs(": ", fp);
     }
     fputs("<b>Warning threshold</b> (", fp);
@@ -231,7 +230,7 @@ static void section_threshold(FILE *fp, const struct report_input *in)
         fputs("<tr class=\"gov\"><td>this campaign", fp);
         if (nwarn > 1) {
             fputs(" <small>", fp);
-            set_name(fp, g);
+            report_put_threshold_set(fp, g);
             fputs("</small>", fp);
         }
         fputs("</td><td>", fp);
@@ -427,7 +426,7 @@ static void threshold_group(FILE *fp, const struct threshold_table *t, size_t fi
 {
     if (several) {
         fputs("<p><b>", fp);
-        set_name(fp, &t->rows[first]);
+        report_put_threshold_set(fp, &t->rows[first]);
         fputs("</b></p>\n", fp);
     }
     fputs("<table><tr><th>record</th>", fp);

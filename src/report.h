@@ -61,6 +61,9 @@ void report_put_shipped(FILE *fp, const char *name);
 void report_put_set_name(FILE *fp, const char *model, const char *params, const char *options);
 /* "State C", on the 3D model "State C at rest", or "State C at 300 km/h". */
 void report_put_state_c(FILE *fp, const char *model, double speed_kmh);
+/* A threshold row's set (report_put_set_name) and, on the 3D model, the speed of its
+ * State C curves: "..., State C at 300 km/h". */
+void report_put_threshold_set(FILE *fp, const struct threshold_row *r);
 
 /* A figure of the set, framed, with its caption, or the note why it was not drawn. */
 void report_put_figure(FILE *fp, const struct figure_set *f, enum figure_id id, const char *anchor,

@@ -143,11 +143,7 @@ static void section_bases(FILE *fp, const struct report_sure_input *in)
         if (!w->warning)
             continue;
         fputs("<p><b>", fp);
-        report_put_set_name(fp, w->model, w->params, w->options);
-        if (w->speed_kmh > 0 || !strcmp(w->model, "3d")) {
-            fputs(", ", fp);
-            report_put_state_c(fp, w->model, w->speed_kmh);
-        }
+        report_put_threshold_set(fp, w);
         fputs("</b></p>\n<table><tr><th>basis</th><th>limit</th><th>PGA (gal)</th>"
               "<th>governed by</th><th>stop-governed</th><th>ours: El Centro, the level "
               "nearest 0.1 g</th>"
