@@ -259,7 +259,21 @@ static void summary(const struct reduce_paths *p, const struct reduce_set *s,
     }
     if (sp->npairs)
         printf("superposition: %zu A, B, C sets\n", sp->npairs);
-    else
+    for (size_t i = 0; i < sp->nspeeds; i++) {
+        const struct superposition_speed *e = &sp->speeds[i];
+        if (isnan(e->excess_median))
+            continue; /* no A with a max Q/P: nothing to say */
+        printf("  %.0f km/h%s%s%s: B + C - A of max Q/P %+.1f %% of A (median; %+.1f to %+.1f %%) "
+               "over %zu sets, A above B + C in %zu",
+               e->speed_kmh, e->key->options[0] ? " (" : "", e->key->options,
+               e->key->options[0] ? ")" : "", 100.0 * e->excess_median,
+               100.0 * e->excess_min, 100.0 * e->excess_max, e->sets, e->a_above);
+        if (e->seed_points)
+            printf("; A from seed to seed %.1f %% of its mean (median; at most %.1f %%) over %zu "
+                   "points", 100.0 * e->spread_median, 100.0 * e->spread_max, e->seed_points);
+        putchar('\n');
+    }
+    if (!sp->npairs)
         printf("superposition: empty: %s\n", sp->note);
     int drawn = 0;
     for (int id = 0; id < FIGURE_COUNT; id++)

@@ -86,6 +86,37 @@ static void table6_ours(FILE *fp, const struct superposition *sp)
     fputs("</table>\n", fp);
 }
 
+/* The per-speed summary (superposition.h): how far the paper's B + C lies from A over the
+ * records and levels, and how far one irregularity sample lies from another. */
+static void speeds_table(FILE *fp, const struct superposition *sp)
+{
+    fputs("<p>Per speed, over every record, PGA level and seed: the excess (B + C &minus; A) / A "
+          "of max Q/P (above 0: the paper's sum lies above the running train's peak), and, at "
+          "each record and level with A run at two or more irregularity seeds, A's spread "
+          "(largest &minus; least) / mean from seed to seed.</p>\n", fp);
+    fputs("<table><tr><th>speed (km/h)</th><th>sets</th><th>excess: median</th><th>least</th>"
+          "<th>largest</th><th>A &gt; B + C (sets)</th><th>points at &ge; 2 seeds</th>"
+          "<th>A's spread: median</th><th>largest</th><th>options (track, ...)</th></tr>\n", fp);
+    for (size_t i = 0; i < sp->nspeeds; i++) {
+        const struct superposition_speed *e = &sp->speeds[i];
+        fprintf(fp, "<tr><td>%.0f</td><td>%zu</td>", e->speed_kmh, e->sets);
+        const double v[] = {e->excess_median, e->excess_min, e->excess_max};
+        for (size_t k = 0; k < 3; k++) {
+            fputs("<td>", fp);
+            report_put_number(fp, "%+.1f %%", 100.0 * v[k]);
+            fputs("</td>", fp);
+        }
+        fprintf(fp, "<td>%zu</td><td>%zu</td><td>", e->a_above, e->seed_points);
+        report_put_number(fp, "%.1f %%", 100.0 * e->spread_median);
+        fputs("</td><td>", fp);
+        report_put_number(fp, "%.1f %%", 100.0 * e->spread_max);
+        fputs("</td><td>", fp);
+        report_put_html(fp, e->key->options[0] ? e->key->options : "(defaults)");
+        fputs("</td></tr>\n", fp);
+    }
+    fputs("</table>\n", fp);
+}
+
 /* Why the superposition table is empty and what fills it: the campaign's own jobs when
  * they failed or are not done, else a campaign with States A, B and C. */
 static void empty_superposition_note(FILE *fp, const struct superposition *sp)
@@ -127,6 +158,7 @@ void report_superposition_write(FILE *fp, const struct superposition *sp, const 
     if (sp->npairs == 0) {
         empty_superposition_note(fp, sp);
     } else {
+        speeds_table(fp, sp);
         fputs("<table><tr><th>record</th><th>PGA (gal)</th><th>speed (km/h)</th>"
               "<th>seed</th><th>Q/P A</th><th>B</th><th>C</th><th>B + C</th><th>|A &minus; (B + C)|</th>"
               "<th>rel.</th><th>&Delta;P/P A</th><th>B</th><th>C</th><th>B + C</th>"

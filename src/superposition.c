@@ -3,6 +3,7 @@
 #include "superposition.h"
 #include "csv.h"
 #include "error.h"
+#include "progress.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -169,6 +170,115 @@ static int summary_cmp(const void *pa, const void *pb)
     return c;
 }
 
+/* One record, PGA and speed of one set: A at another seed is another sample of it. */
+static int same_point(const struct reduce_row *x, const struct reduce_row *y)
+{
+    return reduce_same_curve(x, y) && same_level(x->p.speed_kmh, y->p.speed_kmh) &&
+           same_level(x->p.pga_gal, y->p.pga_gal);
+}
+
+static struct superposition_speed *speed_slot(struct superposition *sp, const struct reduce_row *a)
+{
+    for (size_t i = 0; i < sp->nspeeds; i++) {
+        struct superposition_speed *e = &sp->speeds[i];
+        if (same_level(e->speed_kmh, a->p.speed_kmh) && reduce_set_cmp(e->key, a) == 0)
+            return e;
+    }
+    struct superposition_speed *e = &sp->speeds[sp->nspeeds++];
+    memset(e, 0, sizeof *e);
+    e->key = a;
+    e->speed_kmh = a->p.speed_kmh;
+    return e;
+}
+
+/* (max - min) / mean of A's max Q/P over the pairs from first on that are its point (the
+ * pairs are sorted by record, state, speed, PGA, set and then seed, so they are
+ * consecutive); NaN with fewer than two values. */
+static double seed_spread(const struct superposition *sp, size_t first)
+{
+    double lo = INFINITY, hi = -INFINITY, sum = 0.0;
+    size_t n = 0;
+    for (size_t i = first; i < sp->npairs && same_point(sp->pairs[i].a, sp->pairs[first].a); i++) {
+        double q = sp->pairs[i].a->p.max_qp;
+        if (isnan(q))
+            continue;
+        lo = fmin(lo, q);
+        hi = fmax(hi, q);
+        sum += q;
+        n++;
+    }
+    double mean = n ? sum / (double)n : 0.0;
+    return n >= 2 && mean > 0.0 ? (hi - lo) / mean : NAN;
+}
+
+/* The least of v (sign 1) or the largest (sign -1); NaN when n is 0. */
+static double extreme_of(const double *v, size_t n, double sign)
+{
+    double m = NAN;
+    for (size_t i = 0; i < n; i++)
+        m = isnan(m) || sign * v[i] < sign * m ? v[i] : m;
+    return m;
+}
+
+/* The excess of every set and the spread of every point of one set and speed; excess
+ * and spread are scratch of npairs values. */
+static void speed_fill(const struct superposition *sp, struct superposition_speed *e,
+                       double *excess, double *spread)
+{
+    size_t n = 0, m = 0;
+    for (size_t i = 0; i < sp->npairs; i++) {
+        const struct superposition_pair *p = &sp->pairs[i];
+        if (!same_level(p->a->p.speed_kmh, e->speed_kmh) || reduce_set_cmp(p->a, e->key))
+            continue;
+        e->sets++;
+        double a = p->a->p.max_qp;
+        if (a > 0.0 && !isnan(p->qp_b_plus_c)) {
+            excess[n++] = (p->qp_b_plus_c - a) / a;
+            e->a_above += a > p->qp_b_plus_c;
+        }
+        if (i == 0 || !same_point(sp->pairs[i - 1].a, p->a)) {
+            double s = seed_spread(sp, i);
+            if (!isnan(s))
+                spread[m++] = s;
+        }
+    }
+    e->excess_median = progress_median_s(excess, n);
+    e->excess_min = extreme_of(excess, n, 1.0);
+    e->excess_max = extreme_of(excess, n, -1.0);
+    e->seed_points = m;
+    e->spread_median = progress_median_s(spread, m);
+    e->spread_max = extreme_of(spread, m, -1.0);
+}
+
+static int speed_cmp(const void *pa, const void *pb)
+{
+    const struct superposition_speed *x = pa, *y = pb;
+    int c = reduce_set_cmp(x->key, y->key);
+    return c ? c : (x->speed_kmh > y->speed_kmh) - (x->speed_kmh < y->speed_kmh);
+}
+
+/* The per-speed summary of the sorted pairs (superposition.h). */
+static int build_speeds(struct superposition *sp)
+{
+    size_t cap = sp->npairs ? sp->npairs : 1;
+    double *excess = malloc(cap * sizeof *excess), *spread = malloc(cap * sizeof *spread);
+    sp->speeds = malloc(cap * sizeof *sp->speeds);
+    if (!excess || !spread || !sp->speeds) {
+        free(excess);
+        free(spread);
+        return error_run("out of memory summarising the superposition per speed");
+    }
+    for (size_t i = 0; i < sp->npairs; i++)
+        speed_slot(sp, sp->pairs[i].a);
+    if (sp->nspeeds > 1)
+        qsort(sp->speeds, sp->nspeeds, sizeof *sp->speeds, speed_cmp);
+    for (size_t i = 0; i < sp->nspeeds; i++)
+        speed_fill(sp, &sp->speeds[i], excess, spread);
+    free(excess);
+    free(spread);
+    return RQ_OK;
+}
+
 int superposition_compute(struct superposition *sp, const struct reduce_set *s)
 {
     memset(sp, 0, sizeof *sp);
@@ -206,6 +316,10 @@ int superposition_compute(struct superposition *sp, const struct reduce_set *s)
     build_summary(sp);
     if (sp->nsummary > 1)
         qsort(sp->summary, sp->nsummary, sizeof *sp->summary, summary_cmp);
+    if (build_speeds(sp) != RQ_OK) {
+        superposition_release(sp);
+        return RQ_ERR_RUN;
+    }
     /* jobs of the campaign that failed or are not done are not missing from it */
     sp->jobs_missing = sp->npairs == 0 && (s->queued_a || s->queued_b);
     if (sp->count_a == 0 && s->queued_a)
@@ -230,6 +344,7 @@ void superposition_release(struct superposition *sp)
 {
     free(sp->pairs);
     free(sp->summary);
+    free(sp->speeds);
     memset(sp, 0, sizeof *sp);
 }
 

@@ -13,7 +13,13 @@
  * totals, and so do we.
  * The Table 6 summary: per (model, params, options, record, PGA) with at least one pair, the
  * State C row (its speed, 0 km/h) and per speed the B and A rows, each the largest peak
- * over the pairs' runs. The pairs borrow the reduce_set's rows: release them first. */
+ * over the pairs' runs.
+ * The per-speed summary: per set (model, params, options) and speed, over every record,
+ * PGA and seed, the excess e = (B + C - A) / A of max Q/P (e > 0: the paper's sum lies
+ * above the running train's peak), its median and range and the sets with A > B + C; and
+ * how far one irregularity sample is from another: at each record and PGA with A run at
+ * two or more seeds, the spread (max - min) / mean of A's max Q/P, its median and largest.
+ * The pairs borrow the reduce_set's rows: release them first. */
 #ifndef RQ_SUPERPOSITION_H
 #define RQ_SUPERPOSITION_H
 
@@ -37,11 +43,23 @@ struct superposition_summary {
     size_t runs;
 };
 
+/* One set and speed of the per-speed summary (NaN: no value). */
+struct superposition_speed {
+    const struct reduce_row *key;   /* model, params, options of the set */
+    double speed_kmh;
+    size_t sets, a_above;           /* complete A, B, C sets; of them, A > B + C */
+    double excess_median, excess_min, excess_max;    /* (B + C - A) / A of max Q/P */
+    size_t seed_points;             /* record and PGA levels with A at 2 or more seeds */
+    double spread_median, spread_max;                /* (max - min) / mean of A's max Q/P */
+};
+
 struct superposition {
     struct superposition_pair *pairs;
     size_t npairs;
     struct superposition_summary *summary;
     size_t nsummary;
+    struct superposition_speed *speeds;
+    size_t nspeeds;
     size_t count_a, count_b, count_c;
     char note[256];                 /* why the table is empty, or "" */
     int jobs_missing;               /* 1: because State A or B jobs failed or are not done */

@@ -83,4 +83,36 @@ rq_put 3d A records/elcentro-1940-ns.rec "$1" "$2" 200 0.4 0.3 1 1
 rq reduce tc >/dev/null 2>&1
 check "an A at 200 km/h without a B there: the report says it is in neither table" \
     grep -q "1 State A result has no B of its speed and seed or no C of its record and PGA: it is in neither table" results/tc/report.html
+# the per-speed summary of the superposition over records, levels and seeds: C 0.1 at
+# rest, B 0.2 at every speed and seed, so B + C = 0.3;
+#   100 km/h: A 0.2 at both levels and all three seeds -> excess +50 %, no spread;
+#   300 km/h: A 0.25 / 0.30 / 0.35 at 0.05 g and 0.40 thrice at 0.10 g -> excess
+#   +20, 0, -14.3, -25, -25, -25 %: median -19.6 %, A above B + C in 4 of 6 sets;
+#   spread (0.35 - 0.25) / 0.30 = 33.3 % and 0: median 16.7 %, largest 33.3 %.
+rq_dir=results/ps/jobs rq_queue=jobs/ps/queue/done
+mkdir -p "$rq_dir" "$rq_queue"
+job() { printf 'model = 3d\nstate = %s\n%s' "$1" "${2:+seed = $2
+}" >"$rq_queue/$id.job"; }
+for k in 5 10; do
+    set -- $(rq_level $k)
+    rq_put 3d C records/elcentro-1940-ns.rec "$1" "$2" 0 0.1 0.1 1 1; job C
+    for s in 1 2 3; do
+        rq_put 3d A records/elcentro-1940-ns.rec "$1" "$2" 100 0.2 0.1 1 1; job A $s
+        case $k.$s in 5.1) a=0.25 ;; 5.2) a=0.30 ;; 5.3) a=0.35 ;; *) a=0.40 ;; esac
+        rq_put 3d A records/elcentro-1940-ns.rec "$1" "$2" 300 $a 0.1 1 1; job A $s
+    done
+done
+for v in 100 300; do
+    for s in 1 2 3; do
+        rq_put 3d B "" 0 0 $v 0.2 0.1 "" ""; job B $s
+    done
+done
+rq reduce ps >ps.out 2>&1
+check "reduce: 12 A, B, C sets" grep -q "superposition: 12 A, B, C sets" ps.out
+check "per speed: 100 km/h +50 % over 6 sets, A above in 0, no spread over 2 points" \
+    grep -q "^  100 km/h: B + C - A of max Q/P +50.0 % of A (median; +50.0 to +50.0 %) over 6 sets, A above B + C in 0; A from seed to seed 0.0 % of its mean (median; at most 0.0 %) over 2 points" ps.out
+check "... 300 km/h: median -19.6 % (-25 to +20 %), A above in 4, spread 16.7 % (at most 33.3 %)" \
+    grep -q "^  300 km/h: B + C - A of max Q/P -19.6 % of A (median; -25.0 to +20.0 %) over 6 sets, A above B + C in 4; A from seed to seed 16.7 % of its mean (median; at most 33.3 %) over 2 points" ps.out
+check "the report's per-speed table gives the same row" \
+    sh -c "tr -d '\n' <results/ps/report.html | grep -q '<tr><td>300</td><td>6</td><td>-19.6 %</td><td>-25.0 %</td><td>+20.0 %</td><td>4</td><td>2</td><td>16.7 %</td><td>33.3 %</td>'"
 done_testing
