@@ -25,6 +25,14 @@ static int range_node(const struct model3d *m, int wheelset)
     return (int)floor(m->fe_xi0_m[wheelset] / m->fe.le_m + 1e-9);
 }
 
+/* The nodes a wheel crosses between two shifts of the window (a slab's elements and
+ * their end node) and one more, the element after the range (model3d_fe_jac.h's lead_m):
+ * from the mesh, not a number for one mesh (18 held 2 elements per fastener alone). */
+static int range_nodes(const struct model3d *m)
+{
+    return m->fe.fasteners_per_slab * m->fe.elements_per_fastener + 2;
+}
+
 /* Invert the 24 x 24 flexibility in place (Gauss-Jordan, partial pivoting). */
 static int invert(double *a, int n)
 {
@@ -245,7 +253,7 @@ static int wheel_block(const struct model3d *m, struct pairs *p, const int *cp, 
 {
     const struct track_fe *t = &m->fe;
     int n = t->n_dof, o = MODEL3D_NY, rc = RQ_OK, first = range_node(m, w / 2);
-    int last = first + MODEL3D_FE_RANGE_NODES - 1 < t->n_nodes - 1 ? first + MODEL3D_FE_RANGE_NODES - 1 : t->n_nodes - 1;
+    int last = first + range_nodes(m) - 1 < t->n_nodes - 1 ? first + range_nodes(m) - 1 : t->n_nodes - 1;
     static unsigned char row_in[MODEL3D_NY], col_in[MODEL3D_NY];
     memset(row_in, 0, sizeof row_in);
     memset(col_in, 0, sizeof col_in);

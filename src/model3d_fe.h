@@ -29,8 +29,6 @@
 
 #include "model3d.h"
 
-#define MODEL3D_FE_RANGE_NODES 18   /* nodes a wheel crosses between two shifts, and one */
-
 /* Builds m->fe from m->fe_params (model3d_init, track = fe): the window, the wheels'
  * places in it and the condensed static stiffness. Bad window: FILE:LINE of kv. */
 int model3d_fe_build(struct model3d *m, const struct kvfile *kv, double rail_semi_spacing_m);

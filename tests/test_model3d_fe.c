@@ -292,6 +292,33 @@ static void test_window(void)
        p16.max_qp, p32.max_qp, 100 * (p32.max_qp / p16.max_qp - 1), p16.states, p32.states);
 }
 
+/* The mesh refined: four elements per fastener spacing instead of two (0.156 m). The
+ * Jacobian's fixed pattern holds the nodes a wheel crosses between two shifts of the
+ * window, from the mesh (it held 18 nodes, two elements per spacing's slab alone, and
+ * the run failed at 0.03 s: "Jacobian entries outside the fixed pattern"); past the
+ * first shift (0.06 s) max Q/P within 2 % of the default mesh's. */
+static void test_mesh(void)
+{
+    const char *tmp = getenv("RQ_TMP");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/crh-3d-mesh4.params", tmp ? tmp : "/tmp");
+    static const char *const keys[] = {"track_fe_elements_per_fastener", "4"};
+    int written = params_variant_write("models/crh-3d.params", path, keys, 1) == 0;
+    struct peaks e2, e4;
+    char params[4200];
+    snprintf(params, sizeof params, "params=%s", path);
+    int a = solve(&e2, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
+                  "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4", "seed=1", NULL);
+    int b = written ? solve(&e4, "state=A", "track=fe", params, "record=records/elcentro-1940-ns.rec",
+                            "pga_g=0.1", "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4",
+                            "seed=1", NULL) : -1;
+    ok(b == 0, "four elements per fastener spacing: the run at 300 km/h passes the window's "
+       "first shift (%.0f states)", b == 0 ? e4.states : 0.0);
+    ok(a == 0 && b == 0 && fabs(e4.max_qp / e2.max_qp - 1) < 0.02,
+       "... max Q/P %.6f with two elements per spacing, %.6f with four (%+.3f %%)", e2.max_qp,
+       e4.max_qp, 100 * (e4.max_qp / e2.max_qp - 1));
+}
+
 /* The default tolerances converge on the FE track: tightening rtol and atol tenfold
  * moves max Q/P and its 0.05 s value of State A at 300 km/h (0.3 s, +-4 mm, seed 1) by
  * less than 2 % (with the rails' roll at the rails' looser factor, 3.3 %). */
@@ -342,6 +369,7 @@ int main(void)
     test_moving_load();
     test_runs();
     test_window();
+    test_mesh();
     test_tolerances();
     test_tolerances_1s();
     return tap_done();
