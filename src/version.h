@@ -3,7 +3,7 @@
  * results are never mistaken for new ones. */
 #ifndef RQ_VERSION_H
 #define RQ_VERSION_H
-#define RQ_VERSION "0.5.0"
+#define RQ_VERSION "0.5.1"
 /* 2: the record window (manifest cut); 3: the loaded heights with preloads, the damped
  * bump stop, the 3D rail roll and m g h, forces at the contact points (issue "one
  * vehicle"); the manifest's or site file's content enters the ID beside the params; 4: KLU's
