@@ -317,6 +317,17 @@ static void test_mesh(void)
     ok(a == 0 && b == 0 && fabs(e4.max_qp / e2.max_qp - 1) < 0.02,
        "... max Q/P %.6f with two elements per spacing, %.6f with four (%+.3f %%)", e2.max_qp,
        e4.max_qp, 100 * (e4.max_qp / e2.max_qp - 1));
+    /* 6.25 m slabs: ten fasteners, 20 elements between shifts (it failed at 0.065 s) */
+    snprintf(path, sizeof path, "%s/crh-3d-slab625.params", tmp ? tmp : "/tmp");
+    static const char *const slab[] = {"track_slab_length_m", "6.25"};
+    written = params_variant_write("models/crh-3d.params", path, slab, 1) == 0;
+    snprintf(params, sizeof params, "params=%s", path);
+    struct peaks s;
+    int c = written ? solve(&s, "state=A", "track=fe", params, "record=records/elcentro-1940-ns.rec",
+                            "pga_g=0.1", "speed_kmh=300", "duration_s=0.1", "irregularity_peak_mm=4",
+                            "seed=1", NULL) : -1;
+    ok(c == 0 && s.max_qp > 0, "6.25 m slabs: the run passes the first shift (0.075 s), max Q/P %.4f",
+       c == 0 ? s.max_qp : 0.0);
 }
 
 /* The default tolerances converge on the FE track: tightening rtol and atol tenfold
