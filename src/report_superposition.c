@@ -50,7 +50,8 @@ static void table6_ours(FILE *fp, const struct superposition *sp)
 {
     fputs("<table><tr><th>record</th><th>PGA (gal)</th><th>state</th><th>speed (km/h)</th>"
           "<th>max Q/P</th><th>max &Delta;P/P</th><th>paper: Q/P</th><th>paper: &Delta;P/P</th>"
-          "<th>runs</th><th>options (track, ...)</th></tr>\n", fp);
+          "<th>runs</th><th>least of the runs: Q/P</th><th>&Delta;P/P</th>"
+          "<th>options (track, ...)</th></tr>\n", fp);
     const double target = 0.1 * REDUCE_GAL_PER_G;
     for (size_t i = 0; i < sp->nsummary; i++) {
         const struct superposition_summary *e = &sp->summary[i];
@@ -80,6 +81,11 @@ static void table6_ours(FILE *fp, const struct superposition *sp)
         if (!found)
             fputs("<td></td><td></td>", fp);
         fprintf(fp, "<td>%zu</td><td>", e->runs);
+        /* one run has no spread: a dash, not its own peak again */
+        report_put_number(fp, "%.3f", e->runs > 1 ? e->min_qp : NAN);
+        fputs("</td><td>", fp);
+        report_put_number(fp, "%.3f", e->runs > 1 ? e->min_unloading : NAN);
+        fputs("</td><td>", fp);
         report_put_html(fp, e->key->options[0] ? e->key->options : "(defaults)");
         fputs("</td></tr>\n", fp);
     }
@@ -176,7 +182,8 @@ void report_superposition_write(FILE *fp, const struct superposition *sp, const 
     }
     fputs("<h3>Table 6 of the paper, and ours</h3>\n", fp);
     fputs("<p>The paper's Table 6 is for El Centro at 0.1 g; its ranges run from 0 to the "
-          "peak. Ours: the peaks at the level nearest 0.1 g of each record. The paper's text "
+          "peak. Ours: the peaks at the level nearest 0.1 g of each record, the largest over the "
+          "runs (the irregularity seeds of A and B), and with several runs the least of them. The paper's text "
           "(Figs. 24&ndash;31) gives other ranges for C (Q/P 0&ndash;0.16, &Delta;P/P "
           "0&ndash;0.33) and A (0&ndash;0.58, 0&ndash;0.65) than its Table 6; both are "
           "the paper's.</p>\n", fp);

@@ -111,12 +111,13 @@ static struct superposition_summary *summary_slot(struct superposition *sp,
     e->pga_gal = pga;
     e->state = state;
     e->speed_kmh = speed;
-    e->max_qp = e->max_unloading = NAN;
+    e->max_qp = e->max_unloading = e->min_qp = e->min_unloading = NAN;
     e->runs = 0;
     return e;
 }
 
 static double max_present(double a, double b) { return isnan(a) ? b : isnan(b) ? a : fmax(a, b); }
+static double min_present(double a, double b) { return isnan(a) ? b : isnan(b) ? a : fmin(a, b); }
 
 static void summary_add(struct superposition *sp, const struct reduce_row *key, double pga,
                         const struct reduce_row *r)
@@ -124,6 +125,8 @@ static void summary_add(struct superposition *sp, const struct reduce_row *key, 
     struct superposition_summary *e = summary_slot(sp, key, pga, r->p.state[0], r->p.speed_kmh);
     e->max_qp = max_present(e->max_qp, r->p.max_qp);
     e->max_unloading = max_present(e->max_unloading, r->p.max_unloading);
+    e->min_qp = min_present(e->min_qp, r->p.max_qp);
+    e->min_unloading = min_present(e->min_unloading, r->p.max_unloading);
     e->runs++;
 }
 
@@ -388,7 +391,7 @@ void superposition_write_summary_csv(const struct superposition *sp, FILE *fp)
 {
     static const char *const header[] = {
         "model", "params", "record", "pga_gal", "pga_g", "state", "speed_kmh",
-        "max_qp", "max_unloading", "runs", "options",
+        "max_qp", "max_unloading", "min_qp", "min_unloading", "runs", "options",
     };
     for (size_t k = 0; k < sizeof header / sizeof header[0]; k++)
         csv_put_text(fp, header[k], k == 0);
@@ -405,6 +408,8 @@ void superposition_write_summary_csv(const struct superposition *sp, FILE *fp)
         csv_put_number(fp, e->speed_kmh, 10, 0);
         csv_put_number(fp, e->max_qp, 10, 0);
         csv_put_number(fp, e->max_unloading, 10, 0);
+        csv_put_number(fp, e->min_qp, 10, 0);
+        csv_put_number(fp, e->min_unloading, 10, 0);
         csv_put_number(fp, (double)e->runs, 10, 0);
         csv_put_text(fp, e->key->options, 0);
         csv_end_row(fp);

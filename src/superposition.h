@@ -13,7 +13,7 @@
  * totals, and so do we.
  * The Table 6 summary: per (model, params, options, record, PGA) with at least one pair, the
  * State C row (its speed, 0 km/h) and per speed the B and A rows, each the largest peak
- * over the pairs' runs.
+ * over the pairs' runs (their irregularity seeds) and the least.
  * The per-speed summary: per set (model, params, options) and speed, over every record,
  * PGA and seed, the excess e = (B + C - A) / A of max Q/P (e > 0: the paper's sum lies
  * above the running train's peak), its median and range and the sets with A > B + C; and
@@ -40,6 +40,7 @@ struct superposition_summary {
     char state;                     /* 'A', 'B', 'C' */
     double speed_kmh;
     double max_qp, max_unloading;   /* largest over the runs (NaN: none had a value) */
+    double min_qp, min_unloading;   /* least over the runs: the seeds' spread (NaN: none) */
     size_t runs;
 };
 

@@ -115,4 +115,10 @@ check "... 300 km/h: median -19.6 % (-25 to +20 %), A above in 4, spread 16.7 % 
     grep -q "^  300 km/h: B + C - A of max Q/P -19.6 % of A (median; -25.0 to +20.0 %) over 6 sets, A above B + C in 4; A from seed to seed 16.7 % of its mean (median; at most 33.3 %) over 2 points" ps.out
 check "the report's per-speed table gives the same row" \
     sh -c "tr -d '\n' <results/ps/report.html | grep -q '<tr><td>300</td><td>6</td><td>-19.6 %</td><td>-25.0 %</td><td>+20.0 %</td><td>4</td><td>2</td><td>16.7 %</td><td>33.3 %</td>'"
+check "table6.csv: A at 300 km/h, 0.05 g: the largest of its 3 runs 0.35, the least 0.25" \
+    [ "$(tr -d '\r' <results/ps/table6.csv | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+        $h["state"] == "A" && $h["speed_kmh"] == 300 && $h["pga_g"] == 0.05 { print $h["max_qp"] "|" $h["min_qp"] "|" $h["runs"] }')" = "0.35|0.25|3" ]
+check "the report's Table 6 (0.1 g) gives the least of A's 3 runs, and a dash for C's one run" \
+    sh -c "tr -d '\n' <results/ps/report.html | grep -q '<td>A</td><td>300</td><td>0.400</td><td>0.100</td><td>0&ndash;0.92</td><td>0&ndash;0.99</td><td>3</td><td>0.400</td><td>0.100</td>' &&
+           tr -d '\n' <results/ps/report.html | grep -q '<td>C</td><td>0</td><td>0.100</td><td>0.100</td><td>0&ndash;0.33</td><td>0&ndash;0.85</td><td>1</td><td>—</td><td>—</td>'"
 done_testing
