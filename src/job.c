@@ -89,19 +89,20 @@ int job_compute_id(struct job *job)
     if (job->params && (rc = hash_file(&h, job->params, 1)) < 0)
         return rc;
     /* the motion's own file: a manifest (its cut, units, dt) or a stochastic site; read
-     * as given (a manifest found only on the search path is not hashed) */
+     * as given, else beside the program as the run finds it (record.c, stochastic.c), so
+     * the same bytes give the same ID wherever they were found (a manifest found only on
+     * the search path is not hashed) */
     char site[4096], beside[4200];
-    if (job->record && record_spec_is_manifest(job->record) && (rc = hash_file(&h, job->record, 0)) < 0)
+    if (job->record && record_spec_is_manifest(job->record) &&
+        (rc = hash_file(&h, datadir_find(job->record, beside, sizeof beside), 0)) < 0)
         return rc;
-    /* a site is found beside the program too, as the run finds it (stochastic.c): the
-     * same bytes give the same ID wherever they were found */
     if (job->record && stochastic_site(job->record, site, sizeof site) &&
         (rc = hash_file(&h, datadir_find(site, beside, sizeof beside), 0)) < 0)
         return rc;
     /* and the vertical component's manifest (solver.h solver_keys_vertical) */
     const struct kv_entry *vertical = kvfile_find(&job->keys, "vertical");
     if (vertical && record_spec_is_manifest(vertical->value) &&
-        (rc = hash_file(&h, vertical->value, 0)) < 0)
+        (rc = hash_file(&h, datadir_find(vertical->value, beside, sizeof beside), 0)) < 0)
         return rc;
     snprintf(job->id, sizeof job->id, "j%015llx", (unsigned long long)(h >> 4));
     return RQ_OK;

@@ -5,6 +5,7 @@
  * Invariant of a loaded record: npts >= 1, dt_s > 0 and finite, every sample finite with
  * |a| <= RECORD_MAX_G g (a larger value is a unit or format error, not an earthquake). */
 #include "record.h"
+#include "datadir.h"
 #include "error.h"
 #include "job.h"
 #include "kvfile.h"
@@ -112,6 +113,19 @@ static int path_find(const char *file, const char *mdir, const char *search, cha
         return try_list(dirs, file, found, tried, cap);
     }
     return 0;
+}
+
+/* A shipped manifest beside the program (datadir.h: the tree's records/ for
+ * build/railquake, PREFIX/share/railquake/records once installed), as the models' files
+ * and the stochastic sites are found: 'solve record=records/NAME.rec' from any directory.
+ * Its data file is then looked for from the manifest's directory as ever. */
+static int find_beside(const char *spec, char **found)
+{
+    char beside[4096];
+    const char *b = spec[0] == '/' ? spec : datadir_find(spec, beside, sizeof beside);
+    if (b == spec || !exists_file(b))
+        return 0;
+    return (*found = strdup(b)) != NULL;
 }
 
 /* ---- processing --------------------------------------------------------------------- */
@@ -509,9 +523,10 @@ int record_load(struct record *r, const char *spec, const struct record_options 
         rc = stochastic_load(r, spec + 11, opt->search_path, from.file, from.line);
     } else {
         /* a file: as given, else on the search path */
-        if (!path_find(spec, NULL, opt->search_path, &found, tried, sizeof tried) &&
-            (strchr(spec, '/') || !path_find(spec, ".", opt->search_path, &found, tried, sizeof tried))) {
-            rc = error_input(spec, 0, "not found; tried: %s", tried);
+        int here = path_find(spec, NULL, opt->search_path, &found, tried, sizeof tried) ||
+                   (!strchr(spec, '/') && path_find(spec, ".", opt->search_path, &found, tried, sizeof tried));
+        if (!here && !find_beside(spec, &found)) {
+            rc = error_input(spec, 0, "not found; tried: %s, and beside the program", tried);
             goto fail;
         }
         if (ends_with(spec, ".rec")) {

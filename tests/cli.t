@@ -48,6 +48,19 @@ check "solve model=2d from another directory: exit 0" [ $? -eq 0 ]
 check "  the same bytes as from the project" cmp -s "$RQ_TMP/x.csv" "$RQ_TMP/w.csv"
 rq solve model=3d record=sine:5:2 pga_g=0.05 duration_s=0.2 --out "$RQ_TMP/w3.csv" 2>"$err"
 check "solve model=3d from another directory (params and profiles): exit 0" [ $? -eq 0 ]
+# a shipped manifest too (its data file from ../shared/records, found from the manifest's
+# directory): before 0.5.1 "not found" from anywhere but the project
+if [ -n "$RQ_SHARED" ]; then
+    rq solve model=2d record=records/elcentro-1940-ns.rec pga_g=0.05 duration_s=1 --reproducible \
+        --out "$RQ_TMP/m1.csv" 2>"$err"
+    check "solve record=records/elcentro-1940-ns.rec from another directory: exit 0" [ $? -eq 0 ]
+    (cd "$RQ_TOP" && rq solve model=2d record=records/elcentro-1940-ns.rec pga_g=0.05 duration_s=1 \
+        --reproducible --out "$RQ_TMP/m2.csv" 2>"$err")
+    check "  the same bytes and job ID as from the project (the manifest's content hashed)" \
+        cmp -s "$RQ_TMP/m1.csv" "$RQ_TMP/m2.csv"
+else
+    ok "# SKIP ../shared/records absent: the manifest beside the program not checked"
+fi
 
 # ---- run: -j2, -j 2, --jobs=2, --jobs 2, options before and after the campaign --------
 mk_campaign j "records = sine:5:2" "pga_g = 0.01:0.01:0.04"
