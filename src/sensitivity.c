@@ -125,6 +125,16 @@ static int add_steps(struct sensitivity *s, const struct threshold_table *t)
     return rc;
 }
 
+/* steps.csv's order: each threshold row's steps together (the rows in the threshold
+ * table's order), step 0 first; they are found step by step. */
+static int step_cmp(const void *pa, const void *pb)
+{
+    const struct sensitivity_step *a = pa, *b = pb;
+    if (a->base != b->base)
+        return a->base < b->base ? -1 : 1;
+    return (a->step > b->step) - (a->step < b->step);
+}
+
 /* Set, record (governing first), basis, limit, falling swing (NaN last), name. */
 static int row_cmp(const void *pa, const void *pb)
 {
@@ -177,6 +187,8 @@ int sensitivity_compute(struct sensitivity *s, const char *variations,
     }
     if (rc == RQ_OK)
         rc = add_steps(s, t);
+    if (rc == RQ_OK && s->nsteps > 1)
+        qsort(s->steps, s->nsteps, sizeof *s->steps, step_cmp);
     if (rc < 0) {
         sensitivity_release(s);
         return rc;

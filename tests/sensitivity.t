@@ -107,6 +107,11 @@ note "steps (crh-2d, 1 Hz sine): base $(st 0), stop at 30 mm $(st 1), and x10 la
 check "steps.csv: step 0 is the base, steps 1 and 2 the derived files' governing thresholds" \
     sh -c "[ '$(st 0)' = '$(pg models/crh-2d.params)' ] && [ '$(st 1)' = '$(pg jobs/p/params/crh-2d.step1.params)' ] && [ '$(st 2)' = '$(pg jobs/p/params/crh-2d.step2.params)' ] && [ -n '$(st 2)' ]"
 check "the report has the steps section" grep -q 'id="steps"' results/p/report.html
+check "steps.csv: each threshold's steps together, 0, 1, 2 in turn (they came step by step)" \
+    awk -F, 'NR == 1 { next } { key = $1 "," $2 "," $3 "," $4 "," $5 "," $6 }
+        key != last { if (key in seen) bad = 1; seen[key] = 1; want = 0 }
+        { if ($7 != want) bad = 1; want++; last = key; n++ }
+        END { exit bad || n < 6 }' steps.csv
 
 # a high value whose curve never reaches the limit: no swing; the report says so in
 # words, not with a table's header alone
