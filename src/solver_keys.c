@@ -127,11 +127,20 @@ static int count_within(const struct kvfile *kv, const char *key, double span, d
                        key, step, span, span / step, what, max);
 }
 
+/* The loosest atol (m) either model is right at. The wheel-rail contact's static approach
+ * is about 60 um, so an error of a micrometre in it is a large error in the wheel load:
+ * on El Centro at 0.1 g, 300 km/h, seed 1 (1 s, the lumped track) atol 1e-7 m moved max
+ * Q/P by 0.13 % and Delta P / Pbar by 1.0 % from the default 1e-8, but 1e-6 by +50 % and
+ * to 0.99, and 1e-4 gave a 2,041 kN wheel load with exit 0; on the FE track (0.3 s) 1e-7
+ * moved them by 0.16 % and 1.4 %, where 1e-3 gave 54,858 kN called a derailment; the 2D
+ * model (El Centro 0.2 g, 30 s) at 1e-7 by 0.2 %, at 1e-5 max P by 6 %. */
+#define ATOL_MAX_M 1e-7
+
 int solver_keys_limits(const struct kvfile *kv, const struct solver_limits *l)
 {
     int zhai = !strcmp(l->integrator, "zhai"), rc;
     if ((rc = within(kv, "rtol", l->rtol, 1e-12, 1e-2, "")) < 0 ||
-        (rc = within(kv, "atol", l->atol, 1e-14, 1e-3, " m")) < 0 ||
+        (rc = within(kv, "atol", l->atol, 1e-14, ATOL_MAX_M, " m")) < 0 ||
         (zhai && (rc = within(kv, "dt_s", l->dt_s, 1e-7, 1e-4, " s")) < 0) ||
         (rc = within(kv, "sample_dt_s", l->sample_dt_s, 1e-5, 1e-2, " s")) < 0 ||
         (rc = within(kv, "history_dt_s", l->history_dt_s, 1e-5, 1.0, " s")) < 0)

@@ -27,6 +27,17 @@ check "a misspelt choice key is answered with it (samplin: sampling)" grep -q "d
 rq solve model=3d state=C record=sine:5:2 pga_g=0.01 duration_s=0.05 trak=fe >"$T/o" 2>"$T/e"
 check "... on the 3D model too (trak: track)" grep -q "did you mean 'track'" "$T/e"
 
+# atol looser than the contact's micrometres (1e-7 m): wrong loads with exit 0 before
+# (the lumped track at 1e-4: a 2,041 kN wheel load; the FE track at 1e-3 a blow-up called
+# a derailment)
+rq solve model=3d track=lumped state=C record=sine:5:2 pga_g=0.05 duration_s=0.2 atol=1e-6 >"$T/o" 2>"$T/e"
+check "3D: atol=1e-6 is refused before the run (exit 2)" [ $? -eq 2 ]
+check "... naming the key and the range" grep -q "atol = 1e-06 m is outside \[1e-14, 1e-07\] m" "$T/e"
+rq solve model=2d record=sine:5:2 pga_g=0.05 duration_s=0.2 atol=2e-7 >"$T/o" 2>"$T/e"
+check "2D: atol=2e-7 is refused (exit 2)" [ $? -eq 2 ]
+rq solve model=2d record=sine:5:2 pga_g=0.05 duration_s=0.2 atol=1e-7 >"$T/o" 2>"$T/e"
+check "... atol=1e-7 is accepted" [ $? -eq 0 ]
+
 rq solve model=2d record=sine:5:2 pga_g=0.01 pga_g=0.02 >"$T/o" 2>"$T/e"
 check "a key given twice on the command line: exit 2" [ $? -eq 2 ]
 check "... saying so" grep -q "key 'pga_g' given twice" "$T/e"
