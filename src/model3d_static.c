@@ -95,6 +95,18 @@ static int solve(struct static_data *d, long *iters)
     return rc;
 }
 
+/* A wheelset's spin angle (its pitch) is no unknown without creep (nothing holds it, and
+ * the axisymmetric wheel's contact does not depend on it): a residual torque about the
+ * axle there only spins the wheelset, so it is not an equilibrium's residual. On the FE
+ * track it is 4.3e-8 of the weight (the slab on mortar), which failed every run with
+ * creep = off. */
+static int spin_without_creep(const struct model3d *m, int dof)
+{
+    int b = dof / MODEL3D_DOF_PER_BODY;
+    return !m->creep && dof < MODEL3D_VEHICLE_DOF && b >= MODEL3D_WHEELSET_0 &&
+           dof % MODEL3D_DOF_PER_BODY == MODEL3D_PITCH;
+}
+
 int model3d_static_solve(struct model3d *m, double *y, struct model3d_static_info *info)
 {
     struct static_data d = {.m = m};
@@ -125,11 +137,15 @@ int model3d_static_solve(struct model3d *m, double *y, struct model3d_static_inf
         static_forces(m, d.y, f, wheels);
     if (rc < 0)
         return rc;
+    int worst_dof = 0;
     for (int i = 0; i < MODEL3D_NQ; i++)
-        worst = fmax(worst, fabs(f[i]) / m->vehicle_weight_n);
+        if (!spin_without_creep(m, i) && fabs(f[i]) / m->vehicle_weight_n > worst) {
+            worst = fabs(f[i]) / m->vehicle_weight_n;
+            worst_dof = i;
+        }
     if (!(worst < 1e-10))
-        return error_run("3D static equilibrium: residual %.3g of the weight after %ld iterations",
-                         worst, iters);
+        return error_run("3D static equilibrium: residual %.3g of the weight (DOF %d) after %ld "
+                         "iterations", worst, worst_dof, iters);
     double p_sum = 0;
     for (int w = 0; w < MODEL3D_WHEELS; w++) {
         if (wheels[w].lifted)

@@ -139,4 +139,12 @@ check "state B with a record is bad input (exit 2) naming the key, before any wo
     sh -c "[ $? -eq 2 ] && grep -q '^command line: error: record: state B' '$RQ_TMP/err' && [ ! -s '$RQ_TMP/bq.csv' ]"
 rq solve model=3d state=B speed_kmh=300 seed=1 duration_s=0.2 vertical_ratio=0.5 >/dev/null 2>"$RQ_TMP/err"
 check "... and with a vertical_ratio" sh -c "[ $? -eq 2 ] && grep -q 'vertical_ratio: state B' '$RQ_TMP/err'"
+# creep = off on the FE track: the wheelsets' free spin is no equilibrium residual (its
+# 4.3e-8 of the weight failed every such run, exit 1, before 0.5.1); its max Q/P the
+# lumped track's within 2 %
+rq solve model=3d track=fe state=C record=sine:5:2 pga_g=0.1 duration_s=0.3 creep=off >"$RQ_TMP/cf.csv" 2>"$RQ_TMP/err"
+check "creep=off on the FE track: exit 0" test $? -eq 0
+rq solve model=3d track=lumped state=C record=sine:5:2 pga_g=0.1 duration_s=0.3 creep=off >"$RQ_TMP/cl.csv" 2>"$RQ_TMP/err"
+check "... max Q/P $(col max_qp "$RQ_TMP/cf.csv") against the lumped track's $(col max_qp "$RQ_TMP/cl.csv") (2 %)" \
+    awk -v a="$(col max_qp "$RQ_TMP/cf.csv")" -v b="$(col max_qp "$RQ_TMP/cl.csv")" 'BEGIN { d = a / b - 1; exit !(a > 0 && d < 0.02 && -d < 0.02) }'
 done_testing
