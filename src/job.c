@@ -71,6 +71,9 @@ int job_compute_id(struct job *job)
 {
     uint64_t h = 1469598103934665603ULL;
     h = fnv1a(h, RQ_SOLVER_VERSION, sizeof RQ_SOLVER_VERSION);
+    /* the one change since solver-17 that moves a job's numbers (version.h) */
+    if (kvfile_find(&job->keys, "initial_lateral_m"))
+        h = fnv1a(h, RQ_LATERAL_SEAT_VERSION, sizeof RQ_LATERAL_SEAT_VERSION);
     size_t n = job->keys.count;
     struct kv_entry **sorted = malloc((n ? n : 1) * sizeof *sorted);
     if (!sorted)

@@ -25,7 +25,7 @@
 #include <math.h>
 #include <string.h>
 
-#define MAX_UNKNOWNS 48
+#define MAX_UNKNOWNS 64
 
 struct static_data {
     const struct model3d *m;
@@ -107,11 +107,53 @@ static int spin_without_creep(const struct model3d *m, int dof)
            dof % MODEL3D_DOF_PER_BODY == MODEL3D_PITCH;
 }
 
+static void add_unknown(struct static_data *d, int state, int force)
+{
+    d->free_dof[d->n] = state;
+    d->res_dof[d->n] = force;
+    d->n++;
+}
+
+/* With the wheelsets held at a lateral offset (model3d_static_solve_offset) the mirror
+ * symmetry is gone: every body's roll and yaw and the bogies' and car body's lateral
+ * place are unknowns as well; the wheelsets' lateral force is the holding force. */
+static void add_asymmetric_unknowns(struct static_data *d)
+{
+    for (int b = 0; b < MODEL3D_BODIES; b++) {
+        int base = MODEL3D_DOF_PER_BODY * b;
+        if (b < MODEL3D_WHEELSET_0)
+            add_unknown(d, base + MODEL3D_Y, base + MODEL3D_Y);
+        add_unknown(d, base + MODEL3D_ROLL, base + MODEL3D_ROLL);
+        add_unknown(d, base + MODEL3D_YAW, base + MODEL3D_YAW);
+    }
+}
+
+static int held_lateral(double lateral_m, int dof)
+{
+    return lateral_m != 0.0 && dof < MODEL3D_VEHICLE_DOF && dof / MODEL3D_DOF_PER_BODY >= MODEL3D_WHEELSET_0 &&
+           dof % MODEL3D_DOF_PER_BODY == MODEL3D_Y;
+}
+
 int model3d_static_solve(struct model3d *m, double *y, struct model3d_static_info *info)
+{
+    return model3d_static_solve_offset(m, 0.0, y, info);
+}
+
+int model3d_static_solve_offset(struct model3d *m, double lateral_m, double *y,
+                                struct model3d_static_info *info)
 {
     struct static_data d = {.m = m};
     long iters = 0;
     initial_guess(m, d.y);
+    if (lateral_m != 0.0) {
+        /* from the centred equilibrium, the wheelsets moved over */
+        int rc = model3d_static_solve_offset(m, 0.0, d.y, NULL);
+        if (rc < 0)
+            return rc;
+        for (int j = 0; j < MODEL3D_WHEELSETS; j++)
+            d.y[MODEL3D_DOF_PER_BODY * (MODEL3D_WHEELSET_0 + j) + MODEL3D_Y] = lateral_m;
+        add_asymmetric_unknowns(&d);
+    }
     for (int b = 0; b < MODEL3D_BODIES; b++) {
         int z = MODEL3D_DOF_PER_BODY * b + MODEL3D_Z, pitch = z - MODEL3D_Z + MODEL3D_PITCH;
         d.free_dof[d.n] = d.res_dof[d.n] = z;
@@ -139,7 +181,8 @@ int model3d_static_solve(struct model3d *m, double *y, struct model3d_static_inf
         return rc;
     int worst_dof = 0;
     for (int i = 0; i < MODEL3D_NQ; i++)
-        if (!spin_without_creep(m, i) && fabs(f[i]) / m->vehicle_weight_n > worst) {
+        if (!spin_without_creep(m, i) && !held_lateral(lateral_m, i) &&
+            fabs(f[i]) / m->vehicle_weight_n > worst) {
             worst = fabs(f[i]) / m->vehicle_weight_n;
             worst_dof = i;
         }

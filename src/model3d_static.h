@@ -14,5 +14,11 @@ struct model3d_static_info {
  * ground motion, no irregularity; the steady creep forces included): y (MODEL3D_NY) receives the equilibrium with zero
  * velocities; sets m->static_wheel_load_n (mean P). */
 int model3d_static_solve(struct model3d *m, double *y, struct model3d_static_info *info);
+/* The same with every wheelset held at lateral_m (m) from the track centre: the vehicle
+ * and the rails settle around it (roll, yaw, the bogies and car body), so a run started
+ * there (solver_3d_keys.h's initial_lateral_m) has no wheel pressed into its rail at
+ * t = 0. Its static_wheel_load_n is still the mean P (the weight / 8). */
+int model3d_static_solve_offset(struct model3d *m, double lateral_m, double *y,
+                                struct model3d_static_info *info);
 
 #endif

@@ -558,7 +558,10 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
         rc = error_run("out of memory");
         goto done;
     }
-    if ((rc = model3d_static_solve(&r->model, yv, &info)) < 0)
+    /* an initial lateral offset is an equilibrium of its own, not the centred one moved
+     * over: that pressed one wheel of each wheelset into its rail (a 148 kN wheel load at
+     * t = 0 for 1 mm on the smooth track, against 55 kN) */
+    if ((rc = model3d_static_solve_offset(&r->model, k.initial_lateral_m, yv, &info)) < 0)
         goto done;
     if (r->model.track == MODEL3D_TRACK_FE)
         rc = model3d_fe_static_track(&r->model, yv, y);
@@ -566,8 +569,6 @@ int solver_run_3d(struct job *job, const char *history_path, struct peaks *out)
         memcpy(y, yv, sizeof yv);
     if (rc < 0)
         goto done;
-    for (int j = 0; j < MODEL3D_WHEELSETS; j++)
-        y[MODEL3D_DOF_PER_BODY * (MODEL3D_WHEELSET_0 + j) + MODEL3D_Y] += k.initial_lateral_m;
     double sample_dt = k.sample_dt_s;
     if (!strcmp(k.integrator, "zhai"))
         sample_dt = fmax(1.0, round(sample_dt / k.dt_s)) * k.dt_s;

@@ -28,7 +28,8 @@
  *                        cone_* keys are the 2D params files')
  *   events               on (default) | off: CVODE restarts at contact and stop events
  *   max_order            CVODE's BDF order limit 1 ... 5 (default 2, MAX_ORDER_DEFAULT)
- *   initial_lateral_m    initial lateral offset of every wheelset (stability checks)
+ *   initial_lateral_m    initial lateral offset of every wheelset (stability checks), an
+ *                        equilibrium of its own (model3d_static_solve_offset)
  *   vertical             a vertical record (manifest or file), scaled as the horizontal
  *                        one; or vertical_ratio, the vertical as R times the horizontal
  *                        (solver.h, as model 2d; default none; applied with the record,

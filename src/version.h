@@ -31,6 +31,11 @@
  * solver-13's numbers bit for bit; 17: the 2D model's index samples within a step
  * interpolated between exact observations at the steps' ends (sample_knots.h): its
  * indices within 2.2e-6 of solver-16's over eleven jobs, the same steps; the 3D model
- * gives solver-16's numbers bit for bit */
+ * gives solver-16's numbers bit for bit. Since 0.5.1 a 3D job with initial_lateral_m
+ * starts from the equilibrium with its wheelsets held there (model3d_static.h), every
+ * other job's numbers unchanged: instead of a new solver version, which would have sent
+ * every queue's done jobs to stale/, such a job's ID alone takes RQ_LATERAL_SEAT_VERSION
+ * (job.c). */
 #define RQ_SOLVER_VERSION "solver-17"
+#define RQ_LATERAL_SEAT_VERSION "lateral-seat-1"
 #endif

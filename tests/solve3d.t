@@ -147,4 +147,13 @@ check "creep=off on the FE track: exit 0" test $? -eq 0
 rq solve model=3d track=lumped state=C record=sine:5:2 pga_g=0.1 duration_s=0.3 creep=off >"$RQ_TMP/cl.csv" 2>"$RQ_TMP/err"
 check "... max Q/P $(col max_qp "$RQ_TMP/cf.csv") against the lumped track's $(col max_qp "$RQ_TMP/cl.csv") (2 %)" \
     awk -v a="$(col max_qp "$RQ_TMP/cf.csv")" -v b="$(col max_qp "$RQ_TMP/cl.csv")" 'BEGIN { d = a / b - 1; exit !(a > 0 && d < 0.02 && -d < 0.02) }'
+# initial_lateral_m (hunting checks) starts from the equilibrium with the wheelsets held
+# there: before 0.5.1 the centred one moved over pressed a wheel into its rail, a 148 kN
+# wheel load at t = 0 for 1 mm (522 kN for 3 mm) on the smooth track, against 55 kN
+for tr in lumped rigid; do
+    rq solve model=3d track=$tr state=C record=sine:5:2 pga_g=0.0001 speed_kmh=300 duration_s=0.1 \
+        initial_lateral_m=0.003 >"$RQ_TMP/il.csv" 2>"$RQ_TMP/err"
+    check "initial_lateral_m=0.003 on the $tr track: max P $(col max_p_kn "$RQ_TMP/il.csv") kN, under 1.2 times the static $(col static_p_kn "$RQ_TMP/il.csv")" \
+        awk -v p="$(col max_p_kn "$RQ_TMP/il.csv")" -v s="$(col static_p_kn "$RQ_TMP/il.csv")" 'BEGIN { exit !(p > 0 && s > 0 && p < 1.2 * s) }'
+done
 done_testing
