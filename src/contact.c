@@ -53,6 +53,25 @@ int contact_profile_load(struct profile *out, const struct kvfile *kv, const cha
     return profile_load(out, path);   /* (a job's own name: the profile file's message) */
 }
 
+int contact_rail_cant_check(const struct kvfile *kv, const struct profile *rail, double cant_inv)
+{
+    /* a segment at theta from the horizontal, rotated by a, folds once theta + a reaches
+     * 90 degrees (profile_rotated: ds' = |segment| cos(theta + a)) */
+    double steepest = -M_PI / 2;
+    for (size_t i = 1; i < rail->n; i++)
+        steepest = fmax(steepest, atan2(rail->z_m[i] - rail->z_m[i - 1], rail->s_m[i] - rail->s_m[i - 1]));
+    double room = M_PI / 2 - steepest, cant = atan(1.0 / cant_inv);
+    if (cant < room)
+        return RQ_OK;
+    const struct kv_entry *e = kvfile_find(kv, "rail_cant_inv");
+    return error_input(kv->path, e ? e->line : 0, "rail_cant_inv = %g: the rail profile %s inclined "
+                       "by 1:%g (%.4f rad) folds over at its gauge face, whose steepest segment "
+                       "stands %.2f degrees from the horizontal; the contact tables take the "
+                       "profile as a function z(s), so rail_cant_inv must be above %.2f",
+                       cant_inv, rail->name ? rail->name : "", cant_inv, cant, steepest * 180 / M_PI,
+                       room > 0 ? 1.0 / tan(room) : INFINITY);
+}
+
 double contact_hertz_G(double wheel_radius_m, enum contact_tread tread)
 {
     if (tread == CONTACT_TREAD_WORN)

@@ -326,6 +326,10 @@ int contact_profile_keys(const struct kvfile *kv, const struct contact_pair_choi
  * profile_path beside the params file kv): a file the params file names that cannot be
  * read is bad input at its line there. */
 int contact_profile_load(struct profile *out, const struct kvfile *kv, const char *key, const char *name);
+/* The rail's inclination rail_cant_inv (1:N) against its profile: rotated by atan(1/N)
+ * the profile, a function z(s), must not fold over at its gauge face (profile_rotated),
+ * else an input error at kv's rail_cant_inv line naming the smallest N it takes. */
+int contact_rail_cant_check(const struct kvfile *kv, const struct profile *rail, double cant_inv);
 /* N = (delta / G)^{3/2} for delta > 0, else 0; dN/ddelta in *stiffness (may be NULL). */
 double contact_hertz_force(double delta_m, double G, double *stiffness);
 /* The share of a contact point's normal load carried by the flange zone's bristles (the

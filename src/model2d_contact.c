@@ -116,7 +116,7 @@ int model2d_contact_init(struct model2d *m, const struct model2d_params *p, cons
 {
     struct contact_pair_choice pair;
     int rc = load_profiles(m, p, kv, opt, &pair);
-    if (rc < 0)
+    if (rc < 0 || (rc = contact_rail_cant_check(kv, &m->rail_profile, p->cant_inv)) < 0)
         return rc;
     struct contact_track *trk = &m->track_geometry;
     trk->gauge_m = p->gauge;

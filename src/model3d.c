@@ -236,7 +236,8 @@ static int build_contact(struct model3d *m, const struct params *p, const struct
                            "model 3d takes a profile file");
     }
     if ((rc = contact_profile_load(&m->wheel_profile, kv, "wheel_profile", pair.wheel)) < 0 ||
-        (rc = contact_profile_load(&m->rail_profile, kv, "rail_profile", pair.rail)) < 0)
+        (rc = contact_profile_load(&m->rail_profile, kv, "rail_profile", pair.rail)) < 0 ||
+        (rc = contact_rail_cant_check(kv, &m->rail_profile, p->cant_inv)) < 0)
         return rc;
     struct contact_track trk = {
         .gauge_m = p->gauge, .gauge_depth_m = p->gauge_depth, .back_to_back_m = p->back_to_back,

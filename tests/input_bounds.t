@@ -65,4 +65,12 @@ timeout 60 "$RQ_BIN" solve "$P" model=2d record=sine:5:2 pga_g=0.05 duration_s=6
 qp() { awk -F, '{ sub(/\r$/, "") } NR == 1 { for (i = 1; i <= NF; i++) if ($i == "max_qp") k = i } NR == 2 { print $k }' "$1"; }
 check "a 600 s run keeps the 2.5 s sine's max Q/P ($(qp short.csv) and $(qp long.csv))" \
     awk -v a="$(qp short.csv)" -v b="$(qp long.csv)" 'BEGIN { d = a - b; exit !(a > 0.03 && d < 1e-6 * a && -d < 1e-6 * a) }'
+# a rail inclination its profile cannot take as z(s): a run error (exit 1, after the
+# params were read) before 0.5.1, now bad input at the params file's line
+sed 's/^rail_cant_inv *=.*/rail_cant_inv = 20/' "$RQ_TOP/models/crh-2d.params" >cant20.params
+n=$(grep -n '^rail_cant_inv' cant20.params | cut -d: -f1)
+bad "2D: rail_cant_inv = 20 (60E1 folds over at its gauge face)" "cant20.params:$n:" "$RQ_BIN" solve params=cant20.params model=2d record=sine:5:2 pga_g=0.05 duration_s=0.1
+sed 's/^rail_cant_inv *=.*/rail_cant_inv = 20/' "$RQ_TOP/models/crh-3d.params" >cant20-3d.params
+n=$(grep -n '^rail_cant_inv' cant20-3d.params | cut -d: -f1)
+bad "3D: rail_cant_inv = 20" "cant20-3d.params:$n:" "$RQ_BIN" solve params=cant20-3d.params model=3d state=C record=sine:5:2 pga_g=0.05 duration_s=0.1
 done_testing
