@@ -118,10 +118,12 @@ int model3d_fe_build(struct model3d *m, const struct kvfile *kv, double rail_sem
     double lead = floor((t->length_m - 3 * slab) / t->le_m) * t->le_m;
     if (lead - (front - rear) < slab) {
         const struct kv_entry *e = kvfile_find(kv, "track_fe_slabs");
+        int n_slabs = t->n_slabs;   /* before the release clears them */
+        double length = t->length_m, need = ceil((front - rear) / slab + 4.0 - 1e-9);
         track_fe_release(&m->fe);
         return error_input(kv->path, e ? e->line : 0, "track_fe_slabs: a window of %d slabs (%g m) "
-                           "does not hold the train (%g m) with three slabs ahead and one behind",
-                           t->n_slabs, t->length_m, front - rear);
+                           "does not hold the train (%g m) with three slabs ahead and one behind: "
+                           "at least %.0f slabs of %g m", n_slabs, length, front - rear, need, slab);
     }
     for (int j = 0; j < MODEL3D_WHEELSETS; j++)
         m->fe_xi0_m[j] = lead - (front - m->x_body_m[MODEL3D_WHEELSET_0 + j]);

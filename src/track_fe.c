@@ -41,12 +41,21 @@ int track_fe_read(const struct kvfile *kv, struct track_fe_params *p)
     for (int i = 0; i < 2; i++)
         if (values[i] != floor(values[i]) || values[i] < 1 || values[i] > top[i] ||
             (i == 1 && fmod(values[i], 2.0) != 0))
-            return error_input(kv->path, kvfile_find(kv, counts[i])->line,
-                               "%s must be a whole number in 1 ... %g%s", counts[i], top[i],
-                               i == 1 ? ", even (a node at every fastener)" : "");
+            return error_input(kv->path, kvfile_find(kv, counts[i])->line, "%s must be %s",
+                               counts[i], i == 1 ? "2, 4, 6 or 8 (even: a node at every fastener)"
+                                                 : "a whole number in 1 ... 400");
     if (p->slab_length < 0.5 * p->a_f)
         return error_input(kv->path, kvfile_find(kv, "track_slab_length_m")->line,
                            "track_slab_length_m must hold a fastener (fastener_spacing_m %g m)", p->a_f);
+    /* a slab holds a whole number of equally spaced fasteners (track_fe.h): the spacing
+     * run is the slab's length over that number, within 10 % of the one asked for */
+    double per_slab = fmax(1.0, round(p->slab_length / p->a_f)), spacing = p->slab_length / per_slab;
+    if (fabs(spacing / p->a_f - 1) > TRACK_FE_SPACING_TOLERANCE)
+        return error_input(kv->path, kvfile_find(kv, "fastener_spacing_m")->line,
+                           "fastener_spacing_m = %g m: a %g m slab (track_slab_length_m) holds %.0f "
+                           "fasteners, %g m apart, more than %.0f %% from it; give a slab length "
+                           "of a whole number of spacings", p->a_f, p->slab_length, per_slab,
+                           spacing, 100 * TRACK_FE_SPACING_TOLERANCE);
     return RQ_OK;
 }
 

@@ -43,6 +43,10 @@
 #define TRACK_FE_NODE_DOF 5     /* v, dv/dx, w, dw/dx, phi */
 enum { TRACK_FE_V, TRACK_FE_VX, TRACK_FE_W, TRACK_FE_WX, TRACK_FE_PHI };
 #define TRACK_FE_SLAB_DOF 5     /* y, z, roll, pitch, yaw */
+/* the fastener spacing run (a slab's length over its whole number of fasteners) against
+ * fastener_spacing_m: at most 10 % apart, else bad input (the default 0.63 m on 5 m slabs
+ * is 0.625 m, 0.8 %) */
+#define TRACK_FE_SPACING_TOLERANCE 0.10
 
 struct track_fe_params {
     double e, nu, rho, area, i_v, i_l, j_t, h_rail, w_foot, h_na;     /* rail (crh-3d.params) */

@@ -73,4 +73,17 @@ bad "2D: rail_cant_inv = 20 (60E1 folds over at its gauge face)" "cant20.params:
 sed 's/^rail_cant_inv *=.*/rail_cant_inv = 20/' "$RQ_TOP/models/crh-3d.params" >cant20-3d.params
 n=$(grep -n '^rail_cant_inv' cant20-3d.params | cut -d: -f1)
 bad "3D: rail_cant_inv = 20" "cant20-3d.params:$n:" "$RQ_BIN" solve params=cant20-3d.params model=3d state=C record=sine:5:2 pga_g=0.05 duration_s=0.1
+# the FE track's counts and spacing (their messages named a window of "0 slabs (0 m)",
+# "1 ... 8, even", and a 0.315 m slab ran its fasteners at 0.315 m for the 0.63 asked)
+fe_bad() { # fe_bad DESCRIPTION KEY VALUE MESSAGE
+    sed "s/^$2 *=.*/$2 = $3/" "$RQ_TOP/models/crh-3d.params" >fe-$2.params
+    n=$(grep -n "^$2 " fe-$2.params | cut -d: -f1)
+    bad "$1" "fe-$2.params:$n:" "$RQ_BIN" solve params=fe-$2.params model=3d track=fe state=C record=sine:5:2 pga_g=0.05 duration_s=0.01
+    check "... saying: $4" grep -q "$4" "$RQ_TMP/err"
+}
+fe_bad "FE track: track_fe_slabs = 7 (5 m slabs)" track_fe_slabs 7 "a window of 7 slabs (35 m) .*at least 8 slabs of 5 m"
+fe_bad "FE track: track_fe_elements_per_fastener = 3" track_fe_elements_per_fastener 3 "must be 2, 4, 6 or 8"
+sed 's/^track_slab_length_m *=.*/track_slab_length_m = 0.315/' "$RQ_TOP/models/crh-3d.params" >fe-slab.params
+n=$(grep -n '^fastener_spacing_m ' fe-slab.params | cut -d: -f1)
+bad "FE track: 0.315 m slabs, fastener_spacing_m 0.63: one fastener 0.315 m apart" "fe-slab.params:$n:" "$RQ_BIN" solve params=fe-slab.params model=3d track=fe state=C record=sine:5:2 pga_g=0.05 duration_s=0.01
 done_testing
