@@ -478,8 +478,9 @@ static int load_model(const struct job *job, const struct keys3d *k, struct kvfi
     if ((rc = kvfile_check_unused(params)) == RQ_OK && m->track == MODEL3D_TRACK_FE &&
         !strcmp(k->integrator, "zhai")) {
         const struct kv_entry *e = kvfile_find(&job->keys, "integrator");
-        rc = error_input(job->keys.path, e ? e->line : 0, "integrator zhai: not on track = fe "
-                         "(its moving window restarts the integration at every slab: cvode)");
+        rc = error_input(job->keys.path, e ? e->line : 0, "integrator zhai: not on track = fe, "
+                         "which runs with cvode alone, at rest too (at speed its moving window "
+                         "restarts the integration at every slab)");
     }
     if (rc < 0)
         model3d_release(m);
