@@ -266,27 +266,39 @@ static void test_runs(void)
        fe.klu_fill_amd, fe.klu_fill_colamd);
 }
 
+/* "params=PATH" of models/crh-3d.params with key = value, written under RQ_TMP as name;
+ * 0, or -1 when it could not be written. */
+static int variant(char *params, size_t size, const char *name, const char *key, const char *value)
+{
+    const char *tmp = getenv("RQ_TMP");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", tmp ? tmp : "/tmp", name);
+    const char *const keys[] = {key, value};
+    snprintf(params, size, "params=%s", path);
+    return params_variant_write("models/crh-3d.params", path, keys, 1) == 0 ? 0 : -1;
+}
+
+/* State A at 300 km/h on the FE track over El Centro at 0.1 g (+-4 mm, seed 1) for
+ * duration (s); extra and extra2 (either NULL) add words. */
+static int state_a(struct peaks *p, const char *duration, const char *extra, const char *extra2)
+{
+    return solve(p, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
+                 "speed_kmh=300", duration, "irregularity_peak_mm=4", "seed=1", extra, extra2, NULL);
+}
+
 /* The window (track_fe_slabs, 16 slabs = 80 m) doubled: the track behind the train and
  * its dropped slabs do not matter. State A at 300 km/h past the first shift (0.06 s). */
 static void test_window(void)
 {
-    const char *tmp = getenv("RQ_TMP");
-    char path[4096];
-    snprintf(path, sizeof path, "%s/crh-3d-window32.params", tmp ? tmp : "/tmp");
-    static const char *const keys[] = {"track_fe_slabs", "32"};
-    int written = params_variant_write("models/crh-3d.params", path, keys, 1) == 0;
-    struct peaks p16, p32;
     char params[4200];
-    snprintf(params, sizeof params, "params=%s", path);
+    struct peaks p16, p32;
+    int written = variant(params, sizeof params, "crh-3d-window32.params", "track_fe_slabs", "32") == 0;
     /* at atol 1e-9: the default tolerances converge on 16 slabs (test_tolerances), but
      * CVODE's error norm is a root mean square over all states, so the 32-slab window's
      * quiet half dilutes it by sqrt(2): at the defaults its max Q/P was 2.1 % above its
      * converged value at 0.3 s (0.2304 against 0.2259), on 16 slabs 0.1 % */
-    int a = solve(&p16, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
-                  "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4", "seed=1", "atol=1e-9", NULL);
-    int b = written ? solve(&p32, "state=A", "track=fe", params, "record=records/elcentro-1940-ns.rec",
-                            "pga_g=0.1", "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4",
-                            "seed=1", "atol=1e-9", NULL) : -1;
+    int a = state_a(&p16, "duration_s=0.08", "atol=1e-9", NULL);
+    int b = written ? state_a(&p32, "duration_s=0.08", "atol=1e-9", params) : -1;
     ok(a == 0 && b == 0 && fabs(p32.max_qp / p16.max_qp - 1) < 0.01,
        "State A, 300 km/h, 0.08 s: max Q/P %.6f on 16 slabs, %.6f on 32 (%+.3f %%; %.0f and %.0f states)",
        p16.max_qp, p32.max_qp, 100 * (p32.max_qp / p16.max_qp - 1), p16.states, p32.states);
@@ -299,33 +311,19 @@ static void test_window(void)
  * first shift (0.06 s) max Q/P within 2 % of the default mesh's. */
 static void test_mesh(void)
 {
-    const char *tmp = getenv("RQ_TMP");
-    char path[4096];
-    snprintf(path, sizeof path, "%s/crh-3d-mesh4.params", tmp ? tmp : "/tmp");
-    static const char *const keys[] = {"track_fe_elements_per_fastener", "4"};
-    int written = params_variant_write("models/crh-3d.params", path, keys, 1) == 0;
-    struct peaks e2, e4;
     char params[4200];
-    snprintf(params, sizeof params, "params=%s", path);
-    int a = solve(&e2, "state=A", "track=fe", "record=records/elcentro-1940-ns.rec", "pga_g=0.1",
-                  "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4", "seed=1", NULL);
-    int b = written ? solve(&e4, "state=A", "track=fe", params, "record=records/elcentro-1940-ns.rec",
-                            "pga_g=0.1", "speed_kmh=300", "duration_s=0.08", "irregularity_peak_mm=4",
-                            "seed=1", NULL) : -1;
+    struct peaks e2, e4, s;
+    int written = variant(params, sizeof params, "crh-3d-mesh4.params", "track_fe_elements_per_fastener", "4") == 0;
+    int a = state_a(&e2, "duration_s=0.08", NULL, NULL);
+    int b = written ? state_a(&e4, "duration_s=0.08", params, NULL) : -1;
     ok(b == 0, "four elements per fastener spacing: the run at 300 km/h passes the window's "
        "first shift (%.0f states)", b == 0 ? e4.states : 0.0);
     ok(a == 0 && b == 0 && fabs(e4.max_qp / e2.max_qp - 1) < 0.02,
        "... max Q/P %.6f with two elements per spacing, %.6f with four (%+.3f %%)", e2.max_qp,
        e4.max_qp, 100 * (e4.max_qp / e2.max_qp - 1));
     /* 6.25 m slabs: ten fasteners, 20 elements between shifts (it failed at 0.065 s) */
-    snprintf(path, sizeof path, "%s/crh-3d-slab625.params", tmp ? tmp : "/tmp");
-    static const char *const slab[] = {"track_slab_length_m", "6.25"};
-    written = params_variant_write("models/crh-3d.params", path, slab, 1) == 0;
-    snprintf(params, sizeof params, "params=%s", path);
-    struct peaks s;
-    int c = written ? solve(&s, "state=A", "track=fe", params, "record=records/elcentro-1940-ns.rec",
-                            "pga_g=0.1", "speed_kmh=300", "duration_s=0.1", "irregularity_peak_mm=4",
-                            "seed=1", NULL) : -1;
+    written = variant(params, sizeof params, "crh-3d-slab625.params", "track_slab_length_m", "6.25") == 0;
+    int c = written ? state_a(&s, "duration_s=0.1", params, NULL) : -1;
     ok(c == 0 && s.max_qp > 0, "6.25 m slabs: the run passes the first shift (0.075 s), max Q/P %.4f",
        c == 0 ? s.max_qp : 0.0);
 }
