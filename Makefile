@@ -133,10 +133,9 @@ table6: deps
 
 # The paper's 3D campaign on the design's grid (jobs/paper3d.campaign: six records x ten
 # PGA levels, A at 100-300 km/h, B at 100-400 km/h, C at rest, three seeds; 618 jobs) into
-# results/paper3d/, on the FE track: a job takes 6-135 s of CPU (solver-11), the grid an
-# estimated 4.3 h on two idle cores under solver-12 (3 x 186 A and B jobs x 55 s + 60 C
-# jobs x 4 s; 6.7 h when loaded); a job held longer than PAPER3D_TIMEOUT fails instead of
-# holding the campaign.
+# results/paper3d/, on the FE track: run whole under solver-17 (version 0.5), its jobs
+# took 32,155 s of CPU (State A 49-62 s a job, B 48-80 s, C 2.4 s), 4.5 h on two idle
+# cores; a job held longer than PAPER3D_TIMEOUT fails instead of holding the campaign.
 PAPER3D_TIMEOUT = 1200
 paper3d: deps
 	$(MAKE) all
