@@ -71,9 +71,11 @@ int job_compute_id(struct job *job)
 {
     uint64_t h = 1469598103934665603ULL;
     h = fnv1a(h, RQ_SOLVER_VERSION, sizeof RQ_SOLVER_VERSION);
-    /* the one change since solver-17 that moves a job's numbers (version.h) */
-    if (kvfile_find(&job->keys, "initial_lateral_m"))
-        h = fnv1a(h, RQ_LATERAL_SEAT_VERSION, sizeof RQ_LATERAL_SEAT_VERSION);
+    /* the keys whose meaning changed since the solver version (version.h) */
+    static const struct { const char *key, *version; } key_versions[] = {RQ_KEY_VERSIONS};
+    for (size_t i = 0; i < sizeof key_versions / sizeof key_versions[0]; i++)
+        if (kvfile_find(&job->keys, key_versions[i].key))
+            h = fnv1a(h, key_versions[i].version, strlen(key_versions[i].version) + 1);
     size_t n = job->keys.count;
     struct kv_entry **sorted = malloc((n ? n : 1) * sizeof *sorted);
     if (!sorted)

@@ -100,11 +100,16 @@ static int solve(struct static_data *d, long *iters)
  * axle there only spins the wheelset, so it is not an equilibrium's residual. On the FE
  * track it is 4.3e-8 of the weight (the slab on mortar), which failed every run with
  * creep = off. */
+/* dof is component c (MODEL3D_Y, ...) of a wheelset */
+static int wheelset_dof(int dof, int c)
+{
+    return dof < MODEL3D_VEHICLE_DOF && dof / MODEL3D_DOF_PER_BODY >= MODEL3D_WHEELSET_0 &&
+           dof % MODEL3D_DOF_PER_BODY == c;
+}
+
 static int spin_without_creep(const struct model3d *m, int dof)
 {
-    int b = dof / MODEL3D_DOF_PER_BODY;
-    return !m->creep && dof < MODEL3D_VEHICLE_DOF && b >= MODEL3D_WHEELSET_0 &&
-           dof % MODEL3D_DOF_PER_BODY == MODEL3D_PITCH;
+    return !m->creep && wheelset_dof(dof, MODEL3D_PITCH);
 }
 
 static void add_unknown(struct static_data *d, int state, int force)
@@ -130,8 +135,7 @@ static void add_asymmetric_unknowns(struct static_data *d)
 
 static int held_lateral(double lateral_m, int dof)
 {
-    return lateral_m != 0.0 && dof < MODEL3D_VEHICLE_DOF && dof / MODEL3D_DOF_PER_BODY >= MODEL3D_WHEELSET_0 &&
-           dof % MODEL3D_DOF_PER_BODY == MODEL3D_Y;
+    return lateral_m != 0.0 && wheelset_dof(dof, MODEL3D_Y);
 }
 
 int model3d_static_solve(struct model3d *m, double *y, struct model3d_static_info *info)

@@ -122,7 +122,7 @@ static int path_find(const char *file, const char *mdir, const char *search, cha
 static int find_beside(const char *spec, char **found)
 {
     char beside[4096];
-    const char *b = spec[0] == '/' ? spec : datadir_find(spec, beside, sizeof beside);
+    const char *b = datadir_find(spec, beside, sizeof beside);   /* spec itself: not there */
     if (b == spec || !exists_file(b))
         return 0;
     return (*found = strdup(b)) != NULL;

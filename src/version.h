@@ -31,11 +31,12 @@
  * solver-13's numbers bit for bit; 17: the 2D model's index samples within a step
  * interpolated between exact observations at the steps' ends (sample_knots.h): its
  * indices within 2.2e-6 of solver-16's over eleven jobs, the same steps; the 3D model
- * gives solver-16's numbers bit for bit. Since 0.5.1 a 3D job with initial_lateral_m
- * starts from the equilibrium with its wheelsets held there (model3d_static.h), every
- * other job's numbers unchanged: instead of a new solver version, which would have sent
- * every queue's done jobs to stale/, such a job's ID alone takes RQ_LATERAL_SEAT_VERSION
- * (job.c). */
+ * gives solver-16's numbers bit for bit.
+ * A change that alters the numbers of only the jobs that give one key gets a line in
+ * RQ_KEY_VERSIONS instead (key, its version): the ID of a job with that key takes the
+ * version (job.c), every other job keeps its ID, where a new solver version would send
+ * every queue's done jobs to stale/. initial_lateral_m, 0.5.1: the 3D run starts from
+ * the equilibrium with the wheelsets held there (model3d_static.h). */
 #define RQ_SOLVER_VERSION "solver-17"
-#define RQ_LATERAL_SEAT_VERSION "lateral-seat-1"
+#define RQ_KEY_VERSIONS {"initial_lateral_m", "lateral-seat-1"}
 #endif
