@@ -177,6 +177,10 @@ int model3d_static_solve_offset(struct model3d *m, double lateral_m, double *y,
                 d.n++;
             }
     int rc = solve(&d, &iters);
+    if (rc < 0 && lateral_m != 0.0)   /* where the flange takes the wheel, none settles */
+        return error_run("3D static equilibrium with every wheelset held %.1f mm off the track "
+                         "centre (initial_lateral_m) not found: on the default profiles 6 mm "
+                         "settles on the treads, 7 mm does not", 1e3 * lateral_m);
     double f[MODEL3D_NQ], worst = 0;
     struct model3d_wheel wheels[MODEL3D_WHEELS];
     if (rc == RQ_OK)

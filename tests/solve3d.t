@@ -156,4 +156,9 @@ for tr in lumped rigid; do
     check "initial_lateral_m=0.003 on the $tr track: max P $(col max_p_kn "$RQ_TMP/il.csv") kN, under 1.2 times the static $(col static_p_kn "$RQ_TMP/il.csv")" \
         awk -v p="$(col max_p_kn "$RQ_TMP/il.csv")" -v s="$(col static_p_kn "$RQ_TMP/il.csv")" 'BEGIN { exit !(p > 0 && s > 0 && p < 1.2 * s) }'
 done
+# an offset onto the flange has no such equilibrium: the run fails (exit 1), where the
+# centred one moved over gave a 5,214 kN wheel load with exit 0 at 8 mm
+rq solve model=3d state=C record=sine:5:2 pga_g=0.01 duration_s=0.1 initial_lateral_m=0.008 >"$RQ_TMP/il8.csv" 2>"$RQ_TMP/err"
+check "initial_lateral_m=0.008: exit 1, no row" sh -c "[ $? -eq 1 ] && [ ! -s '$RQ_TMP/il8.csv' ]"
+check "... naming the offset" grep -q "held 8.0 mm off the track centre (initial_lateral_m) not found" "$RQ_TMP/err"
 done_testing
